@@ -128,7 +128,11 @@ class Viscoelastic:
         b = jnp.asarray(self.beta) * _ramp_factor(x)
         dS = S_iso - state["S_iso"]
         Q = a[:, None, None] * state["Q"] + b[:, None, None] * dS[None, :, :]
-        S = S_vol + S_iso + jnp.sum(Q, axis=0)
+        # sum_i Q_i = H + (gamma - 1) S_iso with the history H = sum_i (a_i Q_i^n - b_i S_iso^n)
+        # and gamma = 1 + sum_i b_i, both fixed over a step: the stress (and its tangent, which
+        # is the elastic one scaled by gamma) costs one term instead of n_terms
+        H = jnp.sum(a[:, None, None] * state["Q"], axis=0) - jnp.sum(b) * state["S_iso"]
+        S = S_vol + (1.0 + jnp.sum(b)) * S_iso + H
         return S, {"Q": Q, "S_iso": S_iso}
 
     def pk2_update(self, F: jnp.ndarray, state: dict, dt) -> tuple[jnp.ndarray, dict]:
