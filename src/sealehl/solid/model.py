@@ -79,27 +79,25 @@ def _fbar_closed_form(f, f0, B, B0, axisymmetric: bool):
         return J, g, L
 
     J, g, L = parts(f)
-    J0, g0, L0 = parts(f0)
-    a = (J0 / J) ** m
-    B0q = B0[:, None]  # (E, 1, 5, 8)
-    kB = -jnp.einsum("eqi,eqia->eqa", g, B) + jnp.einsum("eqi,eqia->eqa", g0,
-                                                         jnp.broadcast_to(B0q, B.shape))
+    J0, g0, L0 = parts(f0[:, 0])  # the centroid gradient is the same for every point of an element
+    a = (J0[:, None] / J) ** m
+    kB = -jnp.einsum("eqi,eqia->eqa", g, B) + jnp.einsum("ei,eia->ea", g0, B0)[:, None, :]
     c = (a * m)[..., None] * kB
     mf = mask * f
     Fbar = jnp.where(mask > 0, a[..., None] * f, f)
     G = a[..., None, None] * (mask[:, None] * B) + mf[..., :, None] * c[..., None, :]
-    BLB = jnp.einsum("eqia,eqij,eqjb->eqab", B, L, B)
-    B0LB0 = jnp.einsum("eia,eqij,ejb->eqab", B0, L0, B0)
 
     def geo(P, dV):
+        # the point sums are taken inside each product (no (E, Q, 8, 8) temporaries), and the
+        # centroid term B0^T L0 B0 is formed once per element with the summed weight
         mP = mask * P
-        c1 = jnp.sum(mP * f, axis=-1)
+        w = jnp.sum(mP * f, axis=-1) * dV * a * m  # c1 a m dV
         d = jnp.einsum("eqi,eqia->eqa", mP, B)
-        second = (a * m * m)[..., None, None] * kB[..., :, None] * kB[..., None, :] + (
-            (a * m)[..., None, None] * (B0LB0 - BLB))
-        Kq = (c1[..., None, None] * second + c[..., :, None] * d[..., None, :]
-              + d[..., :, None] * c[..., None, :])
-        return jnp.einsum("eqab,eq->eab", Kq, dV)
+        K = jnp.einsum("eqa,eqb,eq->eab", kB, kB, w * m)
+        K = K + jnp.einsum("eia,eij,ejb->eab", B0, L0 * jnp.sum(w, axis=1)[:, None, None], B0)
+        K = K - jnp.einsum("eqia,eqij,eqjb->eab", B, L * w[..., None, None], B)
+        cd = jnp.einsum("eqa,eqb,eq->eab", c, d, dV)
+        return K + cd + jnp.swapaxes(cd, 1, 2)
 
     return Fbar, G, geo
 
