@@ -28,13 +28,13 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
 
 from ._jax import jax, jnp
 from .errors import ConvergenceError
 from .film import reynolds as rey
 from .interface import FilmInterface, InterfaceConstants, InterfaceInputs, gap, pack
 from .protocol import MotionProtocol
+from .solid.assembly import SparsePattern
 from .solid.holder import DofMap, Holder
 from .solid.model import SolidModel
 from .solid.rigid_contact import Coulomb, RigidContact, RigidRod
@@ -180,6 +180,9 @@ class SealModel:
             [np.column_stack([eq_xy, film_eq]).ravel(), [self.n_total - 1]]).astype(np.int64)
         eq_y = self.dofmap.node_eqs(np.arange(mesh.n_nodes))[:, 1]
         self._y_eqs = np.unique(eq_y[eq_y >= 0])  # every equation of a y force, once
+        self._pattern = self._coupled_pattern()
+        if self._mass is not None and self._mass.nnz != self.system.pattern.nnz:
+            raise RuntimeError("the mass matrix must share the stiffness pattern")
         self._length_scale = (float(np.min(np.diff(X[self.film_nodes, 0])))
                               if length_scale is None else float(length_scale))
         self._X_film = X[self.film_nodes]
@@ -207,30 +210,39 @@ class SealModel:
         s[-1] = abs(u_rod) + 1e-3
         return s
 
+    def _coupled_pattern(self) -> SparsePattern:
+        """The fixed sparsity of the coupled Jacobian: the solid's pattern (elements, contact,
+        and the mass, which shares it) and the interface entries mapped to global unknowns
+        (entries of constrained variables dropped)."""
+        ps = self.system.pattern
+        s_rows = np.repeat(np.arange(self.n_eq), np.diff(ps.indptr))
+        g = self._gidx
+        lr, lc = self.interface.entries
+        gr = np.where(lr >= 0, g[np.maximum(lr, 0)], -1)
+        gc = np.where(lc >= 0, g[np.maximum(lc, 0)], -1)
+        return SparsePattern(self.n_total, [(s_rows[:, None], ps.indices[:, None]),
+                                            (gr[:, None], gc[:, None])])
+
     def _system(self, Z, old: SealState, dt, loads, interface, u_rod, inertia):
         z = Z[: self.n_eq]
         fl = Z[self.n_eq: -1].reshape(self.n, 2)
-        r_s, K_s, aux = self.system(z, loads, old.material, dt, old.contact)
+        r_s, k_s, aux = self.system.evaluate(z, loads, old.material, dt, old.contact)
         if inertia is not None:
             c0, am, a_new = inertia(z)
             r_s = r_s + self._mass @ ((1.0 - am) * a_new + am * old.a)
-            K_s = K_s + ((1.0 - am) * c0) * self._mass
+            k_s = k_s + ((1.0 - am) * c0) * self._mass.data  # same pattern as the stiffness
         u = np.asarray(aux["u"])
         xy = self._X_film + u[self.film_nodes]
         v = pack(xy, fl[:, 0], fl[:, 1], Z[-1])
         inp = InterfaceInputs(x_old=jnp.asarray(old.x_film), theta_old=jnp.asarray(old.theta),
                               u_rod=float(u_rod), dt=float(dt))
-        r_loc, J_loc = interface.jacobian(v, inp)
+        r_loc, j_loc = interface.jacobian_values(v, inp)
         r = np.concatenate([r_s, np.zeros(2 * self.n + 1)])
         g = self._gidx
         ok = g >= 0
         np.add.at(r, g[ok], r_loc[ok])
-        Jc = J_loc.tocoo()
-        keep = ok[Jc.row] & ok[Jc.col]
-        J_if = sp.csr_matrix((Jc.data[keep], (g[Jc.row[keep]], g[Jc.col[keep]])),
-                             shape=(self.n_total, self.n_total))
-        K = sp.block_diag([K_s, sp.csr_matrix((2 * self.n + 1, 2 * self.n + 1))], format="csr")
-        return r, K + J_if, (aux, v, inp)
+        J = self._pattern.csr(self._pattern.assemble_numpy([k_s, j_loc]))
+        return r, J, (aux, v, inp)
 
     def unknowns(self, state: SealState, z=None, ubar=None) -> np.ndarray:
         """The Newton unknowns Z of a state (optionally with other solid unknowns or ubar)."""

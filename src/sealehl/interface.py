@@ -26,7 +26,7 @@ import scipy.sparse as sp
 
 from ._jax import jax, jnp
 from .film import reynolds as rey
-from .solver.newton import color_seeds, decompress_banded
+from .solver.newton import banded_entries, color_seeds
 
 #: Per-node local variables (x, y, p, theta).
 NODE_VARS = 4
@@ -167,30 +167,33 @@ class FilmInterface:
 
         self._residual = jax.jit(res)
         self._parts = jax.jit(parts)
+        # (rows, cols) of the Jacobian values that jacobian_values returns: the banded node
+        # block (-1 where a colored product has no entry), the ubar column, the ubar row
+        band_rows, band_cols = banded_entries(m, BAND, BAND)
+        self.entries = (np.concatenate([band_rows, np.arange(m), np.full(m + 1, m)]),
+                        np.concatenate([band_cols, np.full(m, m), np.arange(m + 1)]))
 
     def residual(self, v, inp: InterfaceInputs) -> np.ndarray:
         """:func:`local_residual` (4n + 1,)."""
         return np.asarray(self._residual(jnp.asarray(v), inp))
 
+    def jacobian_values(self, v, inp: InterfaceInputs) -> tuple[np.ndarray, np.ndarray]:
+        """(r, values): the residual and the exact Jacobian's values at :attr:`entries`."""
+        r, jvps, col, row = self._parts(jnp.asarray(v), inp, self._seeds)
+        return np.asarray(r), np.concatenate([np.asarray(jvps).ravel(), np.asarray(col),
+                                              np.asarray(row)])
+
     def jacobian(self, v, inp: InterfaceInputs) -> tuple[np.ndarray, sp.csr_matrix]:
         """(r, J): the residual and its exact sparse Jacobian (banded node block + ubar border)."""
-        r, jvps, col, row = self._parts(jnp.asarray(v), inp, self._seeds)
-        band = decompress_banded(np.asarray(jvps), BAND, BAND)
-        return np.asarray(r), _assemble(band, np.asarray(col), np.asarray(row))
+        r, vals = self.jacobian_values(v, inp)
+        rows, cols = self.entries
+        ok = rows >= 0
+        m = NODE_VARS * self.n + 1
+        return r, sp.csr_matrix((vals[ok], (rows[ok], cols[ok])), shape=(m, m))
 
     def profiles(self, v, inp: InterfaceInputs) -> dict[str, np.ndarray]:
         """Film quantities along the nodes (see :func:`profiles`)."""
         return profiles(v, inp, self.c)
-
-
-def _assemble(band: sp.csr_matrix, col: np.ndarray, row: np.ndarray) -> sp.csr_matrix:
-    """The banded node block bordered by the ubar column and row."""
-    m = band.shape[0]
-    b = band.tocoo()
-    rows = np.concatenate([b.row, np.arange(m), np.full(m + 1, m)])
-    cols = np.concatenate([b.col, np.full(m, m), np.arange(m + 1)])
-    vals = np.concatenate([b.data, col, row])
-    return sp.csr_matrix((vals, (rows, cols)), shape=(m + 1, m + 1))
 
 
 def pack(xy, p, theta, ubar) -> np.ndarray:

@@ -60,6 +60,14 @@ class SparsePattern:
                 data = data.at[s].add(jnp.ravel(v))
         return data[: self.nnz]
 
+    def assemble_numpy(self, values: Sequence[np.ndarray | None]) -> np.ndarray:
+        """As :meth:`assemble`, for numpy block arrays outside a jit (one ``bincount`` each)."""
+        data = np.zeros(self.nnz + 1)
+        for v, s in zip(values, self.slots, strict=True):
+            if v is not None:
+                data += np.bincount(s, weights=np.ravel(v), minlength=self.nnz + 1)
+        return data[: self.nnz]
+
     def csr(self, data) -> sp.csr_matrix:
         """A scipy CSR matrix with this pattern and the given data (copied to numpy)."""
         return sp.csr_matrix((np.asarray(data, dtype=float), self.indices, self.indptr),

@@ -111,13 +111,19 @@ class SolidSystem:
         aux.update(u=u, r_full=r_full)
         return r, data, aux
 
-    def __call__(self, z, loads: dict, state=None, dt=0.0, cstate=None):
-        """(r (n_eq,) numpy, K csr, aux) at reduced unknowns z."""
+    def evaluate(self, z, loads: dict, state=None, dt=0.0, cstate=None):
+        """(r (n_eq,), the values of K in :attr:`pattern` (nnz,), aux) at reduced unknowns z
+        (r and the values as numpy arrays)."""
         # dt as a strong float64: a Python float is weakly typed, and a switch between the two
         # retraces and recompiles the whole assembly (seconds)
         r, data, aux = self._run(jnp.asarray(z), self._loads(loads), state,
                                  jnp.asarray(dt, dtype=float), cstate)
-        return np.asarray(r), self.pattern.csr(data), aux
+        return np.asarray(r), np.asarray(data), aux
+
+    def __call__(self, z, loads: dict, state=None, dt=0.0, cstate=None):
+        """(r (n_eq,) numpy, K csr, aux) at reduced unknowns z."""
+        r, data, aux = self.evaluate(z, loads, state, dt, cstate)
+        return r, self.pattern.csr(data), aux
 
     def static_fun(self, loads_of_lambda, state=None, dt=0.0, cstate=None):
         """``fun(z, lam)`` for :func:`~sealehl.solid.newton.solve_static`; loads_of_lambda(lam)."""

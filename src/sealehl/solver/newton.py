@@ -25,25 +25,39 @@ def color_seeds(n: int, lower: int, upper: int) -> np.ndarray:
     return (np.arange(n)[None, :] % ncolors == np.arange(ncolors)[:, None]).astype(float)
 
 
-def decompress_banded(jvps: np.ndarray, lower: int, upper: int) -> sp.csr_matrix:
-    """Assemble the sparse Jacobian from the products ``jvps[c] = J @ seeds[c]``.
+def banded_entries(n: int, lower: int, upper: int) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) of the entries that the products ``J @ seeds[c]`` hold, flattened in the
+    order of ``jvps.ravel()`` (shape (ncolors, n)); -1 where a product row has no entry.
 
     Row i depends only on columns ``i - lower .. i + upper``; in that window exactly one
     column has each color, so ``jvps[c, i]`` is that single entry.
     """
-    jvps = np.asarray(jvps)
-    ncolors, n = jvps.shape
-    rows, cols, vals = [], [], []
+    ncolors = lower + upper + 1
     i = np.arange(n)
-    for c in range(ncolors):
-        j = i - lower + ((c - (i - lower)) % ncolors)
-        ok = (j >= 0) & (j < n) & (j <= i + upper)
-        rows.append(i[ok])
-        cols.append(j[ok])
-        vals.append(jvps[c, ok])
-    return sp.csr_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
-    )
+    c = np.arange(ncolors)[:, None]
+    j = i - lower + ((c - (i - lower)) % ncolors)
+    ok = (j >= 0) & (j < n) & (j <= i + upper)
+    rows = np.where(ok, i, -1)
+    return rows.ravel(), np.where(ok, j, -1).ravel()
+
+
+def decompress_banded(jvps: np.ndarray, lower: int, upper: int) -> sp.csr_matrix:
+    """Assemble the sparse Jacobian from the products ``jvps[c] = J @ seeds[c]``
+    (see :func:`banded_entries`)."""
+    jvps = np.asarray(jvps)
+    n = jvps.shape[1]
+    rows, cols = banded_entries(n, lower, upper)
+    ok = rows >= 0
+    return sp.csr_matrix((jvps.ravel()[ok], (rows[ok], cols[ok])), shape=(n, n))
+
+
+def equilibrated(jac, row_scale: np.ndarray, col_scale: np.ndarray) -> sp.csc_matrix:
+    """``diag(1 / row_scale) @ jac @ diag(col_scale)`` in CSC form, scaling the stored entries
+    in place of two sparse products."""
+    A = sp.csr_matrix(jac)
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    data = A.data * (1.0 / row_scale)[rows] * col_scale[A.indices]
+    return sp.csr_matrix((data, A.indices, A.indptr), shape=A.shape).tocsc()
 
 
 def residual_and_jvps(fun: Callable, z, seeds):
@@ -108,9 +122,8 @@ def newton(
         if not np.all(np.isfinite(r)):
             break
         try:
-            rs = 1.0 if rscale is None else rscale
-            A = sp.diags(1.0 / np.broadcast_to(rs, z.shape)) @ jac @ sp.diags(scale)
-            dz = -scale * spla.spsolve(sp.csc_matrix(A), r / rs)
+            rs = np.ones_like(z) if rscale is None else rscale
+            dz = -scale * spla.spsolve(equilibrated(jac, rs, scale), r / rs)
         except RuntimeError:
             break
         if not np.all(np.isfinite(dz)):
