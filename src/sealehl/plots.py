@@ -276,7 +276,7 @@ def animate_contact(ds: xr.Dataset, path: str | Path, stationary: xr.Dataset | N
     px = FRAME_PREFIX
     if not _has(ds, px + "x", "frame_time") or ds.sizes.get("frame", 0) == 0:
         return None
-    from matplotlib.animation import PillowWriter
+    from PIL import Image
 
     path = Path(path)
     plt = _pyplot()
@@ -300,7 +300,7 @@ def animate_contact(ds: xr.Dataset, path: str | Path, stationary: xr.Dataset | N
     case_title = ds.attrs.get("case_title", "sealehl")
 
     def heading(t: float) -> str:
-        return f"{case_title}: {_label(t, _rod_velocity_at(ds, t))}"
+        return f"{case_title}\n{_label(t, _rod_velocity_at(ds, t))}"  # two lines: long titles
 
     title = ax_p.set_title(heading(float(times[0])), fontsize=9)  # sized for tight_layout
     # the lines are drawn once and then given each frame's data (a fixed layout: fast)
@@ -313,19 +313,33 @@ def animate_contact(ds: xr.Dataset, path: str | Path, stationary: xr.Dataset | N
                                    " (stationary)", prefix=px))
     ax_p.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    writer = PillowWriter(fps=fps)
-    with writer.saving(fig, str(path), dpi=dpi):
-        for k, j in pairs:
-            for run, index, drawn in ((ds, k, lines[0]),
-                                      *([(stationary, j, lines[1])] if compare else [])):
-                for name, *_, x, y in (_curves(run.isel(frame=index), px)
-                                       if index is not None else ()):
-                    drawn[name].set_data(x, y)
-                for line in drawn.values():
-                    line.set_visible(index is not None)
-            title.set_text(heading(float(times[k])))
-            writer.grab_frame()
+    fig.set_dpi(dpi)
+    # blitting: axes, ticks and legend are drawn once into a background; each frame draws
+    # only its lines and title over it (a full redraw lays out every tick label again, 3 s
+    # for the rig's 30 frames)
+    moving = [title, *(line for drawn in lines for line in drawn.values())]
+    for artist in moving:
+        artist.set_animated(True)
+    canvas = fig.canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for k, j in pairs:
+        for run, index, drawn in ((ds, k, lines[0]),
+                                  *([(stationary, j, lines[1])] if compare else [])):
+            for name, *_, x, y in (_curves(run.isel(frame=index), px)
+                                   if index is not None else ()):
+                drawn[name].set_data(x, y)
+            for line in drawn.values():
+                line.set_visible(index is not None)
+        title.set_text(heading(float(times[k])))
+        canvas.restore_region(background)
+        for artist in moving:
+            fig.draw_artist(artist)
+        images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())).convert("RGB"))
     plt.close(fig)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps),
+                   loop=0)
     return path
 
 
