@@ -27,7 +27,8 @@ form of Celik et al. 2008, J. Fluids Eng. 130, 078001).
 
 ``--quick``: only the two coarsest levels of each study (160/80 um, 40/20 ms): changes, no order.
 ``--mesh``/``--dt`` with other levels (none: skip that study), ``--layers N``: ask for N
-structured layers instead of the case's 6 (e.g. ``--mesh 20 --dt`` runs 20 um alone).
+structured layers instead of the case's 6, ``--growth G``: grade the mesh with G instead of the
+case's 0.3 (e.g. ``--mesh 20 --dt`` runs 20 um alone).
 The results are deterministic, so levels run in separate invocations may be combined by hand.
 """
 
@@ -80,15 +81,19 @@ def _breakaway(t, v_rel, v_rod, f) -> tuple[float, float, float]:
     return float(t[i]), tc, float(f[i])
 
 
-def single(mesh_um: float, dt_ms: float, layers: int | None = None) -> dict:
+def single(mesh_um: float, dt_ms: float, layers: int | None = None,
+           growth: float | None = None) -> dict:
     """One run of the default case; the measured quantities as a dict.
 
-    ``layers``: ``geometry.contact_layers`` to ask for (default: the case's), reduced as needed.
+    ``layers``: ``geometry.contact_layers`` to ask for (default: the case's), reduced as needed;
+    ``growth``: ``geometry.growth`` (default: the case's).
     """
     import sealehl
 
     overrides = [*BASE_OVERRIDES, f"geometry.contact_element_size={mesh_um * 1e-6!r}",
                  f"solver.dt_max={dt_ms * 1e-3!r}"]
+    if growth is not None:
+        overrides.append(f"geometry.growth={growth!r}")
     g = sealehl.load_case("test_rig", overrides).geometry
     # the structured band under the film (contact_layers square cells) may be at most half of
     # min(contact_half_width, radius) deep: coarse meshes get fewer layers (an even number)
@@ -103,7 +108,8 @@ def single(mesh_um: float, dt_ms: float, layers: int | None = None) -> dict:
     wall = time.perf_counter() - t0
     t = ds["time"].values
     f = ds["friction_force"].values
-    out = {"mesh_um": mesh_um, "dt_ms": dt_ms, "layers": layers, "wall_s": wall,
+    out = {"mesh_um": mesh_um, "dt_ms": dt_ms, "layers": layers, "growth": g.growth,
+           "wall_s": wall,
            "status": ds.attrs.get("status", "?"), "failure": ds.attrs.get("failure", ""),
            "t_end": float(t[-1]) if t.size else math.nan, "steps": int(t.size - 1),
            "iterations": int(ds["newton_iterations"].values.sum())}
@@ -119,11 +125,14 @@ def single(mesh_um: float, dt_ms: float, layers: int | None = None) -> dict:
     return out
 
 
-def run_isolated(mesh_um: float, dt_ms: float, layers: int | None = None) -> dict:
+def run_isolated(mesh_um: float, dt_ms: float, layers: int | None = None,
+                 growth: float | None = None) -> dict:
     """:func:`single` in a fresh Python process (own jit compilation, crash contained)."""
     cmd = [sys.executable, os.path.abspath(__file__), "--single", str(mesh_um), str(dt_ms)]
     if layers is not None:
         cmd += ["--layers", str(layers)]
+    if growth is not None:
+        cmd += ["--growth", str(growth)]
     proc = subprocess.run(cmd, check=False, capture_output=True, text=True)
     for line in reversed(proc.stdout.splitlines()):
         if line.startswith("{"):
@@ -135,7 +144,8 @@ def run_isolated(mesh_um: float, dt_ms: float, layers: int | None = None) -> dic
 
 
 def _row(r: dict) -> str:
-    head = f"{r['mesh_um']:6.0f} um ({r['layers']} layers) {r['dt_ms']:5g} ms"
+    head = (f"{r['mesh_um']:6.0f} um ({r['layers']} layers, growth {r.get('growth', '?')})"
+            f" {r['dt_ms']:5g} ms")
     if "f_peak" not in r:
         return f"{head}  {r['status']}: {r['failure']}"
     text = (f"{head}  peak {r['f_peak']:7.4f} N at {r['t_peak']:.4f} s"
@@ -196,11 +206,13 @@ def main() -> None:
                         help="solver.dt_max values [ms], coarse to fine")
     parser.add_argument("--layers", type=int, default=None,
                         help="geometry.contact_layers (even; fewer where too deep)")
+    parser.add_argument("--growth", type=float, default=None,
+                        help="geometry.growth (the case's grading into the bulk)")
     parser.add_argument("--single", type=float, nargs=2, metavar=("MESH_UM", "DT_MS"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.single:
-        print(json.dumps(single(*args.single, layers=args.layers)))
+        print(json.dumps(single(*args.single, layers=args.layers, growth=args.growth)))
         return
     meshes = args.mesh[:2] if args.quick else args.mesh
     dts = args.dt[:2] if args.quick else args.dt
@@ -209,7 +221,7 @@ def main() -> None:
 
     def get(mesh_um: float, dt_ms: float) -> dict:
         if (mesh_um, dt_ms) not in done:
-            done[mesh_um, dt_ms] = run_isolated(mesh_um, dt_ms, args.layers)
+            done[mesh_um, dt_ms] = run_isolated(mesh_um, dt_ms, args.layers, args.growth)
             print("  ran " + _row(done[mesh_um, dt_ms]), flush=True)
         return done[mesh_um, dt_ms]
 

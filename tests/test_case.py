@@ -92,8 +92,8 @@ def test_unreadable_or_invalid_toml(tmp_path):
 def test_override_replaces_a_whole_section_to_switch_its_kind():
     # the bundled rig has a self-affine rod; switching to a smooth rod must drop its spectrum keys
     case = load_case("test_rig", ['rod={roughness="smooth"}',
-                                          'motion={kind="sine", amplitude="5 mm/s", '
-                                          'frequency="2 Hz", cycles=1}'])
+                                          ('motion={kind="sine", amplitude="5 mm/s", '
+                                           'frequency="2 Hz", cycles=1}')])
     assert case.rod.roughness == "smooth" and case.rod.hurst is None
     assert case.motion.kind == "sine" and case.end_time == pytest.approx(0.5, rel=1e-12)
     with pytest.raises(CaseError, match="section.key"):
