@@ -3,6 +3,7 @@
 import math
 import tomllib
 from itertools import pairwise
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -220,6 +221,29 @@ def test_csv_case_resolves_against_base_dir_and_follows_the_file(tmp_path, monke
     assert case.end_time == 2.0
 
 
+def test_case_file_names_are_taken_from_its_folder(tmp_path, monkeypatch):
+    # a case file names its velocity table relative to itself: it is found from any working
+    # directory (and the Case holds the absolute name, so the stationary run's child process,
+    # which reads the case from a temporary folder, finds it too); --set names stay as given
+    folder = tmp_path / "cases"
+    folder.mkdir()
+    (folder / "v.csv").write_text("t, v\n0, 0\n0.5, 0.1\n")
+    data = tomllib.loads(bundled_case_path("journal_wedge.toml").read_text())
+    data["motion"] = {"kind": "csv", "file": "v.csv"}
+    (folder / "wedge.toml").write_text(tomli_w.dumps(data))
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    case = sealehl.load_case("../cases/wedge.toml")
+    assert Path(case.motion.file) == (folder / "v.csv").resolve()
+    assert motion_for_case(case.motion).velocity(0.25) == pytest.approx(0.05, rel=1e-15)
+    assert sealehl.load_case(str(folder / "wedge.toml"),
+                             ["motion.file=w.csv"]).motion.file == "w.csv"
+    with pytest.raises(CaseError, match=r"motion.file = .*v.csv': no such file"):
+        (folder / "v.csv").unlink()
+        motion_for_case(sealehl.load_case(folder / "wedge.toml").motion)
+
+
 @pytest.mark.parametrize(("text", "message"), [
     ("0, 0\n1, 0.1\n1, 0.2\n", r"v.csv line 3: times must increase strictly"),
     ("0.1, 0\n1, 0.1\n", r"v.csv line 1: the first time must be 0"),
@@ -268,8 +292,6 @@ def test_journal_wedge_runs_a_sine_motion(tmp_path):
 
 def test_docs_motion_examples_are_valid(tmp_path, monkeypatch):
     # every [motion] example in docs/case-file.md loads; the end times its comments state hold
-    from pathlib import Path
-
     doc = (Path(__file__).parents[1] / "docs" / "case-file.md").read_text(encoding="utf-8")
     section = doc.split("## `[motion]`", 1)[1].split("\n## ", 1)[0]
     block = section.split("```toml\n", 1)[1].split("```", 1)[0]

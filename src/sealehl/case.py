@@ -882,7 +882,24 @@ def load_case(
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"case file {str(path)!r}: not valid TOML ({exc})") from None
+    _resolve_file_fields(data, path.parent)
     return case_from_dict(apply_overrides(data, overrides), source=str(path))
+
+
+#: Case fields that name input files: a relative name in a case file is taken from the case
+#: file's folder (a name given with ``--set`` from the working directory).
+FILE_FIELDS = (("geometry", "file"), ("motion", "file"), ("rod", "psd_file"),
+               ("rod", "profile_file"))
+
+
+def _resolve_file_fields(data: dict, folder: Path) -> None:
+    """Make the relative file names of a case file's data absolute, from its ``folder``."""
+    for section, key in FILE_FIELDS:
+        table = data.get(section)
+        if isinstance(table, dict) and isinstance(table.get(key), str):
+            name = Path(table[key])
+            if not name.is_absolute():
+                table[key] = str((folder / name).resolve())
 
 
 def case_to_toml(case: Case) -> str:

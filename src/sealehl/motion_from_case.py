@@ -3,8 +3,9 @@
 - :func:`motion_for_case` — the protocol of a ``[motion]`` section (points, sine, stroke, csv)
 - :func:`read_velocity_csv` — a (time, velocity) table as a :class:`~.protocol.PiecewiseLinear`
 
-A relative ``motion.file`` is resolved against ``base_dir`` (the case file's folder when the caller
-knows it), else the working directory — as ``[rod]`` files and ``geometry.file`` are.
+A relative ``motion.file`` is resolved against ``base_dir`` when given, else the working directory
+(:func:`sealehl.case.load_case` has already made the names in a case file absolute, from the
+case file's folder) — as ``[rod]`` files and ``geometry.file`` are.
 """
 
 from __future__ import annotations

@@ -26,5 +26,5 @@ def contact_command(
     from ..contact.from_case import write_contact_files
 
     loaded = load_case(case, set_)
-    path = write_contact_files(loaded, out, base_dir=case.parent, plots=plots)
+    path = write_contact_files(loaded, out, plots=plots)
     typer.echo(f"contact curves written to {path}")

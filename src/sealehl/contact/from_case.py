@@ -6,8 +6,9 @@
 - :func:`contact_table_for_case` — the cached Persson table (:class:`~.persson.ContactTable`)
 - :func:`friction_curve_for_case` — Persson's viscoelastic μ(v) with the material's Prony series
 
-Relative file names in ``[rod]`` are resolved against ``base_dir`` (the case file's folder
-when the CLI calls), else the working directory.
+Relative file names in ``[rod]`` are resolved against ``base_dir`` when given, else the working
+directory (:func:`sealehl.case.load_case` has already made the names in a case file absolute,
+from the case file's folder).
 """
 
 from __future__ import annotations
