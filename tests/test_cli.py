@@ -38,6 +38,22 @@ def test_run_journal_wedge_writes_results(tmp_path):
     assert len(csv) == ds.sizes["time"]
 
 
+def test_progress_bar_has_a_row_for_the_stationary_run(tmp_path):
+    # with the stationary comparison the bar shows both runs; the child reports its steps
+    # through a file, so its row ends at the end time too (not at its last update while the
+    # parent was still stepping)
+    out = tmp_path / "out"
+    proc = _run("run", "journal_wedge", "-o", str(out), *FAST_WEDGE,
+                "--set", "output.compare_stationary=true")
+    assert proc.returncode == 0, proc.stderr
+    rows = [line for line in proc.stdout.splitlines() if line.startswith(("sealehl", "stationary"))]
+    assert [r.split()[0] for r in rows[-2:]] == ["sealehl", "stationary"], proc.stdout
+    assert all("t = 1 s" in r for r in rows[-2:]), rows
+    stationary = xr.load_dataset(out / "results.nc", group="stationary")
+    assert stationary.attrs["status"] == "completed"
+    assert float(stationary["time"][-1]) == pytest.approx(1.0, rel=1e-14)
+
+
 def test_invalid_case_exit_2_one_message_nothing_written(tmp_path):
     case = tmp_path / "bad.toml"
     case.write_text('[geometry]\nkind = "slider"\nh_inlet = "50 um"\nh_outlet = "10 um"\n'

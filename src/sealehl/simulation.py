@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -147,25 +148,43 @@ def _build_seal(case: Case):
     )
 
 
-def _progress_hook(t_end: float):
-    """A rich progress bar showing simulated time, step size and Newton iterations."""
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+class _ProgressBar:
+    """A rich progress bar of simulated time, step size and Newton iterations: a hook taking
+    each :class:`StepInfo` (None stops it). ``follow`` adds a row for a run in another process:
+    a callable returning its latest ``(time, dt, iterations)`` or None, read at each update."""
 
-    bar = Progress(
-        TextColumn("[bold]sealehl"), BarColumn(), TextColumn("t = {task.completed:.4g} s"),
-        TextColumn("dt = {task.fields[dt]:.2e} s"), TextColumn("Newton {task.fields[its]}"),
-        TimeElapsedColumn(), transient=False,
-    )
-    task = bar.add_task("run", total=t_end, dt=0.0, its=0)
-    bar.start()
+    def __init__(self, t_end: float, follow: Callable[[], tuple | None] | None = None,
+                 labels: tuple[str, str] = ("sealehl", "stationary")) -> None:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    def hook(info: StepInfo | None) -> None:
+        self._bar = Progress(
+            TextColumn("[bold]{task.description}"), BarColumn(),
+            TextColumn("t = {task.completed:.4g} s"), TextColumn("dt = {task.fields[dt]:.2e} s"),
+            TextColumn("Newton {task.fields[its]}"), TimeElapsedColumn(), transient=False,
+        )
+        self._task = self._bar.add_task(labels[0], total=t_end, dt=0.0, its=0)
+        self._follow = follow
+        self._other = (self._bar.add_task(labels[1], total=t_end, dt=0.0, its=0)
+                       if follow is not None else None)
+        self._bar.start()
+
+    def __call__(self, info: StepInfo | None) -> None:
         if info is None:
-            bar.stop()
+            self.stop()
             return
-        bar.update(task, completed=info.time, dt=info.dt, its=info.iterations)
+        self._bar.update(self._task, completed=info.time, dt=info.dt, its=info.iterations)
+        self.refresh()
 
-    return hook
+    def refresh(self) -> None:
+        """Update the followed run's row."""
+        latest = self._follow() if self._follow is not None else None
+        if latest is not None:
+            t, dt, its = latest
+            self._bar.update(self._other, completed=t, dt=dt, its=its)
+
+    def stop(self) -> None:
+        self.refresh()
+        self._bar.stop()
 
 
 def simulate(
@@ -205,7 +224,7 @@ def simulate(
     if fields is not None and hasattr(model, "fields"):
         consumers.append(lambda info: fields.append((info.time, model.fields(info.state)))
                          if recorder.is_snapshot(info) else None)
-    bar = _progress_hook(case.end_time) if progress else None
+    bar = _ProgressBar(case.end_time) if progress else None
     if bar:
         consumers.append(bar)
     control = StepControl(case.solver.dt_initial, case.solver.dt_max, case.solver.dt_min)
@@ -253,8 +272,14 @@ def run(
         # the stationary variant runs in a second process meanwhile (a second core; a separate
         # interpreter, so user scripts without a __main__ guard are safe)
         with _Background(stationary_variant(case)) as job:
-            ds = simulate(case, progress=progress, fields=fields)
-            stationary = job.result()
+            # one bar with a row for each run (the child reports its steps through a file)
+            bar = _ProgressBar(case.end_time, follow=job.progress) if progress else None
+            try:
+                ds = simulate(case, hooks=[bar] if bar else (), fields=fields)
+                stationary = job.result(wait=bar.refresh if bar else None)
+            finally:
+                if bar:
+                    bar.stop()
         ds.attrs["stationary_status"] = stationary.attrs["status"]
         if stationary.attrs["status"] == "failed":
             ds.attrs["stationary_failure"] = stationary.attrs["failure"]
@@ -296,15 +321,31 @@ class _Background:
         folder = Path(self._tmp.name)
         (folder / "case.toml").write_text(case_to_toml(self.case))
         code = ("import sys; from sealehl.simulation import _simulate_to_file; "
-                "_simulate_to_file(sys.argv[1], sys.argv[2])")
+                "_simulate_to_file(*sys.argv[1:])")
         self._log = open(folder / "stderr.txt", "w")  # closed in __exit__
+        self._progress = folder / "progress.txt"
         self._proc = subprocess.Popen(
-            [sys.executable, "-c", code, str(folder / "case.toml"), str(folder / "results.nc")],
+            [sys.executable, "-c", code, str(folder / "case.toml"), str(folder / "results.nc"),
+             str(self._progress)],
             stdout=subprocess.DEVNULL, stderr=self._log)
         return self
 
-    def result(self) -> xr.Dataset:
-        self._proc.wait()
+    def progress(self) -> tuple[float, float, int] | None:
+        """The child's last accepted step (time, dt, Newton iterations), or None before one."""
+        try:
+            t, dt, its = self._progress.read_text().split()
+            return float(t), float(dt), int(its)
+        except (OSError, ValueError):  # not written yet, or caught mid-write
+            return None
+
+    def result(self, wait: Callable[[], None] | None = None) -> xr.Dataset:
+        """Wait for the child (calling ``wait`` every 0.2 s meanwhile) and read its results."""
+        import time
+
+        while self._proc.poll() is None:
+            if wait is not None:
+                wait()
+            time.sleep(0.2)
         err = (Path(self._tmp.name) / "stderr.txt").read_text()
         path = Path(self._tmp.name) / "results.nc"
         if self._proc.returncode == 0 and path.exists():
@@ -321,9 +362,20 @@ class _Background:
         self._tmp.cleanup()
 
 
-def _simulate_to_file(case_path: str, nc_path: str) -> None:
-    """Child-process entry of :class:`_Background`: simulate a case file into NetCDF."""
-    simulate(case_path).to_netcdf(nc_path, engine="h5netcdf")
+def _simulate_to_file(case_path: str, nc_path: str, progress_path: str | None = None) -> None:
+    """Child-process entry of :class:`_Background`: simulate a case file into NetCDF, writing
+    each accepted step's ``time dt iterations`` to ``progress_path`` (replaced each time)."""
+    hooks = []
+    if progress_path is not None:
+        target = Path(progress_path)
+        scratch = target.with_suffix(".tmp")
+
+        def report(info: StepInfo) -> None:
+            scratch.write_text(f"{float(info.time)!r} {float(info.dt)!r} {int(info.iterations)}")
+            os.replace(scratch, target)
+
+        hooks.append(report)
+    simulate(case_path, hooks=hooks).to_netcdf(nc_path, engine="h5netcdf")
 
 
 def stationary_variant(case: Case) -> Case:
