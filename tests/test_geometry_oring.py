@@ -129,6 +129,10 @@ def test_paper_size_mesh():
         ({"element_size": 1e-6}, "element_size"),
         ({"center_height": 1e-3}, "center_height"),
         ({"growth": 0.0}, "growth"),
+        # 6 layers of 160 um are deeper than the 0.5 mm allowed under a 1 mm half-width: the
+        # message says how many fit
+        ({"contact_element_size": 160e-6, "element_size": 0.5e-3, "contact_half_width": 1e-3},
+         r"6 x 0.00016 m = 0.00096 m is too deep .* use contact_layers <= 2"),
     ],
 )
 def test_bad_arguments(kwargs, match):

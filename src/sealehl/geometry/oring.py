@@ -124,9 +124,12 @@ def oring_mesh(
         )
     depth = layers * fine
     if depth > 0.5 * min(c, r):
+        fit = 2 * int(0.5 * min(c, r) / fine * (1 + 1e-9) // 2)  # the most (even) that fit
         raise CaseError(
-            f"{what}: contact_layers * contact_element_size = {depth!r} m is too deep for the "
-            f"film zone (at most half of min(contact_half_width, radius) = {0.5 * min(c, r)!r} m)"
+            f"{what}: contact_layers * contact_element_size = {layers} x {fine:.3g} m = "
+            f"{depth:.3g} m is too deep for the film zone (at most half of "
+            f"min(contact_half_width, radius) = {0.5 * min(c, r):.3g} m): use contact_layers "
+            f"<= {fit} at this element size"
         )
     yc = r if center_height is None else float(center_height)
     if not yc >= r * (1.0 - 1e-12):
