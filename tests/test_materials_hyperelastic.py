@@ -142,6 +142,36 @@ def test_small_strain_moduli_paper():
     assert slope == pytest.approx(E, rel=1e-5)
 
 
+def test_small_strain_moduli_of_any_law_from_its_tangent():
+    # the tangent dP/dF at F = I gives the same moduli as the closed forms: for the paper's
+    # Mooney-Rivlin (to round-off), a bare psi(F) callable (compressible neo-Hooke with
+    # G = 1 MPa, K = 50 MPa), and a stateful law taken relaxed (NBR 70 Prony series on the
+    # paper's law, wrapped so that it has no .base: its long-term moduli are the base law's)
+    from sealehl.materials import make_viscoelastic
+    from sealehl.materials.hyperelastic import moduli_from_tangent
+
+    mat = make_hyperelastic("mooney-rivlin", **PAPER)
+    np.testing.assert_allclose(moduli_from_tangent(mat), small_strain_moduli(mat), rtol=1e-10)
+
+    def psi(F):
+        J = jnp.linalg.det(F)
+        return 0.5e6 * (jnp.trace(F.T @ F) * J ** (-2.0 / 3.0) - 3.0) + 25e6 * (J - 1.0) ** 2
+
+    G, K, _, _ = small_strain_moduli(psi)
+    assert (G, K) == (pytest.approx(1e6, rel=1e-10), pytest.approx(50e6, rel=1e-10))
+
+    visco = make_viscoelastic(mat, g=[0.5, 0.3], tau=[1e-3, 1.0])
+
+    class Bare:  # only what the solid model needs of a stateful law
+        pk1_update = staticmethod(visco.pk1_update)
+        init_state = staticmethod(visco.init_state)
+
+    np.testing.assert_allclose(small_strain_moduli(Bare()), small_strain_moduli(mat),
+                               rtol=1e-10)
+    with pytest.raises(TypeError, match="no small-strain moduli"):
+        moduli_from_tangent(object())
+
+
 def test_jit_and_vmap():
     # the energies are pure JAX: vmapped stresses over points equal the pointwise ones
     mat = make_hyperelastic("mooney-rivlin", **PAPER)

@@ -445,12 +445,10 @@ class SealModel:
 
 
 def _small_strain_E(material) -> float:
+    """Young's modulus at small strain of the rubber law (for the scales of the unknowns)."""
     from .materials import small_strain_moduli
 
-    try:
-        return float(small_strain_moduli(material)[2])
-    except Exception:  # noqa: BLE001 - any law without small-strain moduli
-        return 1e7
+    return float(small_strain_moduli(material)[2])
 
 
 def _offset_for_pressure(law, p_target: float) -> float:

@@ -304,15 +304,44 @@ def small_strain_moduli(material) -> tuple[float, float, float, float]:
     """Small-strain (G, K, E, nu) [Pa, Pa, Pa, -] of a material.
 
     Accepts a :class:`Hyperelastic`, a :class:`~sealehl.materials.viscoelastic.Viscoelastic`
-    (its long-term, relaxed moduli: the hyperelastic parameters are the relaxed response) or a
-    case ``[material]`` section. K = 2/D1 and G = 2 (C10 + C01) (ABAQUS convention).
+    (its long-term, relaxed moduli: the hyperelastic parameters are the relaxed response), a
+    case ``[material]`` section (K = 2/D1 and G = 2 (C10 + C01), ABAQUS convention), or any
+    other law the solid model takes: a strain energy ``psi(F)`` (callable or ``.psi``) or a
+    stateful law with ``pk1_update`` and ``init_state`` (relaxed: a very long step), whose
+    moduli come from the tangent at F = I (:func:`moduli_from_tangent`).
     """
     if not isinstance(material, Hyperelastic):
         base = getattr(material, "base", None)
         if isinstance(base, Hyperelastic):
             material = base
-        else:
+        elif hasattr(material, "model_dump"):  # a case section
             from . import from_case
 
             return small_strain_moduli(from_case(material))
+        else:
+            return moduli_from_tangent(material)
     return moduli_from_G_K(material.small_strain_shear_modulus, material.bulk_modulus)
+
+
+def moduli_from_tangent(material) -> tuple[float, float, float, float]:
+    """(G, K, E, nu) of an isotropic law from its tangent A = dP/dF at F = I.
+
+    Linearized, ``A_ijkl = lambda d_ij d_kl + G (d_ik d_jl + d_il d_jk)``: G = A_0101,
+    lambda = A_0011, K = lambda + 2 G / 3. ``material``: ``psi(F)`` or an object with ``.psi``,
+    or a stateful law (``pk1_update(F, state, dt)``, ``init_state(n)``), taken relaxed.
+    """
+    psi = getattr(material, "psi", None)
+    if callable(psi) or (callable(material) and not hasattr(material, "pk1_update")):
+        pk1 = jax.grad(psi if callable(psi) else material)
+    elif hasattr(material, "pk1_update") and hasattr(material, "init_state"):
+        state = jax.tree_util.tree_map(lambda a: a[0], material.init_state(1))
+        pk1 = lambda F: material.pk1_update(F, state, 1e30)[0]
+    else:
+        raise TypeError(f"no small-strain moduli for a {type(material).__name__}: need psi(F), "
+                        "an object with .psi, or a law with pk1_update and init_state")
+    A = jax.jacfwd(pk1)(jnp.eye(3))
+    G, lam = float(A[0, 1, 0, 1]), float(A[0, 0, 1, 1])
+    if not (G > 0.0 and lam + 2.0 * G / 3.0 > 0.0):
+        raise ValueError(f"the law's tangent at F = I gives G = {G!r} Pa, lambda = {lam!r} Pa: "
+                         "not a stable isotropic solid")
+    return moduli_from_G_K(G, lam + 2.0 * G / 3.0)
