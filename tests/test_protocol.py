@@ -244,6 +244,19 @@ def test_case_file_names_are_taken_from_its_folder(tmp_path, monkeypatch):
         motion_for_case(sealehl.load_case(folder / "wedge.toml").motion)
 
 
+def test_working_directory_names_reach_the_stationary_child(tmp_path, monkeypatch):
+    # a Case built in Python names its table relative to the working directory; the
+    # stationary variant's child process reads its case from a temporary folder, so the name
+    # must reach it absolute
+    (tmp_path / "v.csv").write_text("t, v\n0, 0\n0.5, 0.1\n")
+    monkeypatch.chdir(tmp_path)
+    data = _wedge({"kind": "csv", "file": "v.csv"})
+    data["output"] = {"compare_stationary": True, "plots": False}
+    ds = sealehl.run(case_from_dict(data), tmp_path / "out")
+    assert ds.attrs["status"] == "completed"
+    assert ds.attrs["stationary_status"] == "completed", ds.attrs.get("stationary_failure")
+
+
 @pytest.mark.parametrize(("text", "message"), [
     ("0, 0\n1, 0.1\n1, 0.2\n", r"v.csv line 3: times must increase strictly"),
     ("0.1, 0\n1, 0.1\n", r"v.csv line 1: the first time must be 0"),

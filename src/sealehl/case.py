@@ -882,7 +882,7 @@ def load_case(
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"case file {str(path)!r}: not valid TOML ({exc})") from None
-    _resolve_file_fields(data, path.parent)
+    resolve_file_fields(data, path.parent)
     return case_from_dict(apply_overrides(data, overrides), source=str(path))
 
 
@@ -892,7 +892,7 @@ FILE_FIELDS = (("geometry", "file"), ("motion", "file"), ("rod", "psd_file"),
                ("rod", "profile_file"))
 
 
-def _resolve_file_fields(data: dict, folder: Path) -> None:
+def resolve_file_fields(data: dict, folder: Path) -> None:
     """Make the relative file names of a case file's data absolute, from its ``folder``."""
     for section, key in FILE_FIELDS:
         table = data.get(section)

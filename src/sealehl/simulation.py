@@ -7,13 +7,15 @@
 from __future__ import annotations
 
 import os
+import tomllib
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import numpy as np
+import tomli_w
 import xarray as xr
 
-from .case import Case, case_to_toml, load_case
+from .case import Case, case_to_toml, load_case, resolve_file_fields
 from .errors import CaseError, SimulationError
 from .motion_from_case import motion_for_case
 from .results import Recorder, frame_times, write_results
@@ -319,7 +321,11 @@ class _Background:
 
         self._tmp = tempfile.TemporaryDirectory(prefix="sealehl-")
         folder = Path(self._tmp.name)
-        (folder / "case.toml").write_text(case_to_toml(self.case))
+        # names not from a case file (case_from_dict, --set) are from the working directory:
+        # made absolute, as the child reads its case from this temporary folder
+        data = tomllib.loads(case_to_toml(self.case))
+        resolve_file_fields(data, Path.cwd())
+        (folder / "case.toml").write_text(tomli_w.dumps(data))
         code = ("import sys; from sealehl.simulation import _simulate_to_file; "
                 "_simulate_to_file(*sys.argv[1:])")
         self._log = open(folder / "stderr.txt", "w")  # closed in __exit__
