@@ -338,7 +338,16 @@ def animate_contact(ds: xr.Dataset, path: str | Path, stationary: xr.Dataset | N
             fig.draw_artist(artist)
         images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())).convert("RGB"))
     plt.close(fig)
-    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps),
+    # one palette for all frames, from the first, middle and last (quantizing each frame with
+    # its own palette took 0.6 of the 1 s)
+    w, h = images[0].size
+    picks = [images[0], images[len(images) // 2], images[-1]]
+    strip = Image.new("RGB", (w, h * len(picks)))
+    for k, im in enumerate(picks):
+        strip.paste(im, (0, k * h))
+    palette = strip.quantize(colors=255, method=Image.Quantize.MEDIANCUT)
+    frames = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    frames[0].save(path, save_all=True, append_images=frames[1:], duration=round(1000 / fps),
                    loop=0)
     return path
 
