@@ -902,7 +902,10 @@ def resolve_file_fields(data: dict, folder: Path) -> None:
                 table[key] = str((folder / name).resolve())
 
 
-def case_to_toml(case: Case) -> str:
-    """The case as TOML text with every value in SI (stored in the results)."""
+def case_to_toml(case: Case, files_from: Path | None = None) -> str:
+    """The case as TOML text with every value in SI (stored in the results); with
+    ``files_from``, relative input-file names made absolute from that folder."""
     data = case.model_dump(mode="json", exclude_none=True)
+    if files_from is not None:
+        resolve_file_fields(data, files_from)
     return tomli_w.dumps(data)

@@ -6,16 +6,15 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
-import tomllib
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import numpy as np
-import tomli_w
 import xarray as xr
 
-from .case import Case, case_to_toml, load_case, resolve_file_fields
+from .case import Case, case_to_toml, load_case
 from .errors import CaseError, SimulationError
 from .motion_from_case import motion_for_case
 from .results import Recorder, frame_times, write_results
@@ -155,8 +154,7 @@ class _ProgressBar:
     each :class:`StepInfo` (None stops it). ``follow`` adds a row for a run in another process:
     a callable returning its latest ``(time, dt, iterations)`` or None, read at each update."""
 
-    def __init__(self, t_end: float, follow: Callable[[], tuple | None] | None = None,
-                 labels: tuple[str, str] = ("sealehl", "stationary")) -> None:
+    def __init__(self, t_end: float, follow: Callable[[], tuple | None] | None = None) -> None:
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
         self._bar = Progress(
@@ -164,9 +162,9 @@ class _ProgressBar:
             TextColumn("t = {task.completed:.4g} s"), TextColumn("dt = {task.fields[dt]:.2e} s"),
             TextColumn("Newton {task.fields[its]}"), TimeElapsedColumn(), transient=False,
         )
-        self._task = self._bar.add_task(labels[0], total=t_end, dt=0.0, its=0)
+        self._task = self._bar.add_task("sealehl", total=t_end, dt=0.0, its=0)
         self._follow = follow
-        self._other = (self._bar.add_task(labels[1], total=t_end, dt=0.0, its=0)
+        self._other = (self._bar.add_task("stationary", total=t_end, dt=0.0, its=0)
                        if follow is not None else None)
         self._bar.start()
 
@@ -270,23 +268,25 @@ def run(
         case = load_case(case, overrides)
     fields: list = []
     stationary = None
-    if case.output.compare_stationary:
-        # the stationary variant runs in a second process meanwhile (a second core; a separate
-        # interpreter, so user scripts without a __main__ guard are safe)
-        with _Background(stationary_variant(case)) as job:
-            # one bar with a row for each run (the child reports its steps through a file)
-            bar = _ProgressBar(case.end_time, follow=job.progress) if progress else None
-            try:
-                ds = simulate(case, hooks=[bar] if bar else (), fields=fields)
+    # the stationary variant runs in a second process meanwhile (a second core; a separate
+    # interpreter, so user scripts without a __main__ guard are safe)
+    background = (_Background(stationary_variant(case)) if case.output.compare_stationary
+                  else contextlib.nullcontext())
+    with background as job:
+        # a row for each run (the child reports its steps through a file)
+        bar = (_ProgressBar(case.end_time, follow=job.progress if job else None)
+               if progress else None)
+        try:
+            ds = simulate(case, hooks=[bar] if bar else (), fields=fields)
+            if job:
                 stationary = job.result(wait=bar.refresh if bar else None)
-            finally:
-                if bar:
-                    bar.stop()
+        finally:
+            if bar:
+                bar.stop()
+    if stationary is not None:
         ds.attrs["stationary_status"] = stationary.attrs["status"]
         if stationary.attrs["status"] == "failed":
             ds.attrs["stationary_failure"] = stationary.attrs["failure"]
-    else:
-        ds = simulate(case, progress=progress, fields=fields)
     extra = None
     if fields:
 
@@ -323,9 +323,7 @@ class _Background:
         folder = Path(self._tmp.name)
         # names not from a case file (case_from_dict, --set) are from the working directory:
         # made absolute, as the child reads its case from this temporary folder
-        data = tomllib.loads(case_to_toml(self.case))
-        resolve_file_fields(data, Path.cwd())
-        (folder / "case.toml").write_text(tomli_w.dumps(data))
+        (folder / "case.toml").write_text(case_to_toml(self.case, files_from=Path.cwd()))
         code = ("import sys; from sealehl.simulation import _simulate_to_file; "
                 "_simulate_to_file(*sys.argv[1:])")
         self._log = open(folder / "stderr.txt", "w")  # closed in __exit__
