@@ -323,23 +323,35 @@ def small_strain_moduli(material) -> tuple[float, float, float, float]:
     return moduli_from_G_K(material.small_strain_shear_modulus, material.bulk_modulus)
 
 
+def pk1_function(material) -> tuple[Callable, Callable | None, bool]:
+    """(pk1(F, state, dt) -> (P, state), psi or None, stateful) of a material law: a stateful
+    law (``pk1_update`` and ``init_state``), an object with ``.psi(F)``, or a callable psi(F)."""
+    if hasattr(material, "pk1_update") and hasattr(material, "init_state"):
+        psi = getattr(getattr(material, "base", None), "psi", None)
+        return material.pk1_update, psi, True
+    psi = material.psi if hasattr(material, "psi") else material
+    if not callable(psi):
+        raise TypeError("material: need psi(F), an object with .psi(F), or a stateful law "
+                        "with pk1_update(F, state, dt) and init_state(n)")
+    grad = jax.grad(psi)
+    return (lambda F, state, dt: (grad(F), state)), psi, False
+
+
 def moduli_from_tangent(material) -> tuple[float, float, float, float]:
     """(G, K, E, nu) of an isotropic law from its tangent A = dP/dF at F = I.
 
     Linearized, ``A_ijkl = lambda d_ij d_kl + G (d_ik d_jl + d_il d_jk)``: G = A_0101,
-    lambda = A_0011, K = lambda + 2 G / 3. ``material``: ``psi(F)`` or an object with ``.psi``,
-    or a stateful law (``pk1_update(F, state, dt)``, ``init_state(n)``), taken relaxed.
+    lambda = A_0011, K = lambda + 2 G / 3. ``material``: any law :func:`pk1_function` takes; a
+    stateful one relaxed (a very long step).
     """
-    psi = getattr(material, "psi", None)
-    if callable(psi) or (callable(material) and not hasattr(material, "pk1_update")):
-        pk1 = jax.grad(psi if callable(psi) else material)
-    elif hasattr(material, "pk1_update") and hasattr(material, "init_state"):
-        state = jax.tree_util.tree_map(lambda a: a[0], material.init_state(1))
-        pk1 = lambda F: material.pk1_update(F, state, 1e30)[0]
-    else:
+    try:
+        pk1, _psi, stateful = pk1_function(material)
+    except TypeError:
         raise TypeError(f"no small-strain moduli for a {type(material).__name__}: need psi(F), "
-                        "an object with .psi, or a law with pk1_update and init_state")
-    A = jax.jacfwd(pk1)(jnp.eye(3))
+                        "an object with .psi, or a law with pk1_update and init_state") from None
+    state = (jax.tree_util.tree_map(lambda a: a[0], material.init_state(1)) if stateful
+             else None)
+    A = jax.jacfwd(lambda F: pk1(F, state, 1e30)[0])(jnp.eye(3))
     G, lam = float(A[0, 1, 0, 1]), float(A[0, 0, 1, 1])
     if not (G > 0.0 and lam + 2.0 * G / 3.0 > 0.0):
         raise ValueError(f"the law's tangent at F = I gives G = {G!r} Pa, lambda = {lam!r} Pa: "

@@ -21,13 +21,13 @@ Everything that takes ``u`` is a pure function of arrays: nodal displacements ``
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from functools import partial
 
 import numpy as np
 
 from .._jax import jax, jnp
 from ..geometry.mesh import Mesh
+from ..materials.hyperelastic import pk1_function
 from .assembly import SparsePattern, scatter_vector
 from .elements import element_F, element_geometry
 from .holder import DofMap
@@ -120,19 +120,6 @@ def _F_from5(f5):
                       jnp.stack([z, z, f5[4]])])
 
 
-def _pk1_function(material) -> tuple[Callable, Callable | None, bool]:
-    """(pk1(F, state, dt) -> (P, state), psi or None, stateful) for a material object/callable."""
-    if hasattr(material, "pk1_update") and hasattr(material, "init_state"):
-        psi = getattr(getattr(material, "base", None), "psi", None)
-        return material.pk1_update, psi, True
-    psi = material.psi if hasattr(material, "psi") else material
-    if not callable(psi):
-        raise TypeError("material: need psi(F), an object with .psi(F), or a stateful law "
-                        "with pk1_update(F, state, dt) and init_state(n)")
-    grad = jax.grad(psi)
-    return (lambda F, state, dt: (grad(F), state)), psi, False
-
-
 class SolidModel:
     """Finite-element model of a 2D (plane strain or axisymmetric) hyperelastic/viscous solid.
 
@@ -154,7 +141,7 @@ class SolidModel:
         self.density = float(density)
         self.fbar = bool(fbar)
         self.material = material
-        self._pk1, self._psi, self.stateful = _pk1_function(material)
+        self._pk1, self._psi, self.stateful = pk1_function(material)
         self.geometry = element_geometry(mesh.nodes, mesh.cells, axisymmetric=self.axisymmetric,
                                          width=self.width)
         g = self.geometry
