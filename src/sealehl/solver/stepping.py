@@ -50,6 +50,8 @@ class StepControl:
     grow: float = 1.5
     shrink: float = 0.25
     easy_iterations: int = 4
+    max_steps: int = 1_000_000
+    max_attempts: int = 4_000_000
 
 
 def _merge_times(times: Iterable[float], t_end: float) -> np.ndarray:
@@ -70,12 +72,15 @@ def run_steps(
     ``output_times`` are hit exactly. On a failure at ``dt_min`` a :class:`SimulationError`
     is raised; the steps yielded before it remain valid.
     """
+    if not (np.isfinite(t_end) and t_end > 0.0):
+        raise SimulationError(f"the end time must be finite and positive, got {t_end!r} s")
     outputs = {float(t) for t in output_times}
     stops = _merge_times(list(landmarks) + list(outputs), t_end)
     state = model.initial_state()
     t = 0.0
     dt = control.dt_initial
     index = 0
+    attempts = 0
     yield StepInfo(0, 0.0, 0.0, 0, state, 0.0 in outputs)
     k = 0
     while t < t_end * (1 - 1e-14):
@@ -87,10 +92,25 @@ def run_steps(
             t_new = next_stop
         else:
             t_new = t + dt
+        attempts += 1
+        if t_new <= t:
+            raise SimulationError(
+                f"time stalls at t = {t!r} s: a step of {dt:.3g} s does not change it in "
+                "floating point (raise solver.dt_min)"
+            )
+        if index >= control.max_steps or attempts > control.max_attempts:
+            raise SimulationError(
+                f"step limit reached at t = {t:.6g} s after {index} steps and {attempts - 1} "
+                f"attempts (solver.max_steps = {control.max_steps}); raise solver.max_steps "
+                "or solver.dt_max"
+            )
         try:
             new_state, its = model.step(state, t, t_new)
         except ConvergenceError as exc:
-            if t_new - t <= control.dt_min * (1 + 1e-12):
+            # final once the step cannot get smaller: the proposal was already at dt_min (the
+            # landed step t_new - t may exceed dt_min by rounding, or by landing on a stop
+            # less than 1.01 dt_min away), or the attempted step was at most dt_min
+            if dt <= control.dt_min or t_new - t <= control.dt_min * (1 + 1e-12):
                 raise SimulationError(
                     f"step from t = {t:.6g} s failed at the smallest time step "
                     f"dt_min = {control.dt_min:.3g} s: {exc}"
