@@ -11,6 +11,7 @@ Only this module (and the CLI) knows about files; the physics receives plain SI 
 from __future__ import annotations
 
 import tomllib
+import warnings
 from importlib import resources
 from itertools import pairwise
 from pathlib import Path
@@ -29,7 +30,7 @@ from pydantic import (
     model_validator,
 )
 
-from .errors import CaseError, close_match_hint
+from .errors import BareNumberWarning, CaseError, close_match_hint
 from .units import to_si
 
 # --------------------------------------------------------------------------------------------
@@ -44,6 +45,7 @@ def _si(dimension: str):
         except CaseError as exc:  # re-raised as a pydantic error; the field is added later
             raise ValueError(str(exc).removeprefix(": ")) from None
 
+    convert.dimension = dimension  # read by _bare_lengths
     return BeforeValidator(convert)
 
 
@@ -224,7 +226,9 @@ class Motion(Section):
         None, description='sine: phase, radians or "90 deg" (default 0)')
     mean_velocity: Velocity | None = Field(None, description="sine: constant velocity added")
     cycles: float | None = Field(
-        None, gt=0.0, description="sine: number of periods (or duration); stroke: cycles (1)")
+        None, gt=0.0, le=100_000,
+        description="sine: number of periods (or duration); stroke: cycles (1); at most 1e5 "
+        "(each needs several time steps: solver.max_steps bounds a run)")
     stroke: Length | None = Field(None, description='stroke: travel of each stroke, "50 mm"')
     speed: Annotated[float, _si("velocity"), AfterValidator(_positive)] | None = Field(
         None, description='stroke: speed of the first stroke, "0.1 m/s"')
@@ -304,6 +308,13 @@ class Solver(Section):
     dt_min: PositiveTime = 1e-8
     tolerance: float = Field(1e-9, gt=0.0, lt=1e-2, description="relative Newton tolerance")
     max_iterations: int = Field(25, ge=2, le=500)
+    max_steps: int = Field(
+        200_000, ge=1, le=100_000_000,
+        description="most accepted time steps of a run: a run that needs more ends failed; "
+        "a case whose end time / dt_max alone exceeds it is refused before it starts")
+    max_cells: int = Field(
+        100_000, ge=1, le=100_000_000,
+        description="most finite elements of a seal mesh (estimated before meshing)")
 
     @model_validator(mode="after")
     def _check_steps(self) -> Solver:
@@ -851,11 +862,59 @@ def _format_errors(exc: ValidationError, source: str) -> str:
 
 
 def case_from_dict(data: dict, source: str = "<dict>") -> Case:
-    """Validate a case dictionary (as read from TOML) and return the :class:`Case`."""
+    """Validate a case dictionary (as read from TOML) and return the :class:`Case`.
+
+    A bare number of 1 or more for a length (metres: ``diameter = 5`` is 5 m) gets a
+    :class:`~sealehl.errors.BareNumberWarning`: it is most likely meant in mm."""
     try:
-        return Case.model_validate(data)
+        case = Case.model_validate(data)
     except ValidationError as exc:
         raise CaseError(_format_errors(exc, source)) from None
+    for field, value in _bare_lengths(data):
+        warnings.warn(BareNumberWarning(
+            f"{field} = {value!r} is {value!r} m: a bare number is in SI units; write "
+            f"\"{value!r} mm\" for millimetres"), stacklevel=2)
+    return case
+
+
+#: Bare numbers for lengths from this size up [m] are flagged (a seal's lengths are mm).
+BARE_LENGTH_WARNING = 1.0
+
+
+def _dimension(annotation: Any) -> str | None:
+    """The unit dimension of a case field's annotation (``"length"``), looking into unions."""
+    for meta in getattr(annotation, "__metadata__", ()):
+        dim = getattr(getattr(meta, "func", None), "dimension", None)
+        if dim is not None:
+            return dim
+    for arg in getattr(annotation, "__args__", ()):
+        dim = _dimension(arg)
+        if dim is not None:
+            return dim
+    return None
+
+
+def _bare_lengths(data: dict) -> list[tuple[str, float]]:
+    """(field, value) of the bare numbers of ``BARE_LENGTH_WARNING`` m or more given for a
+    length in the raw case data (top-level keys of each section)."""
+    found = []
+    for name, table in data.items():
+        if not isinstance(table, dict):
+            continue
+        model = _walk_model(Case, (name,))
+        if name == "geometry":
+            model = GEOMETRY_KINDS.get(str(table.get("kind", "slider")))
+        if model is None:
+            continue
+        for key, value in table.items():
+            info = model.model_fields.get(key) if isinstance(key, str) else None
+            if (info is not None and isinstance(value, int | float)
+                    and not isinstance(value, bool) and abs(value) >= BARE_LENGTH_WARNING
+                    and "length" in (_dimension(info.annotation),
+                                     _dimension(Annotated[Any, *info.metadata])
+                                     if info.metadata else None)):
+                found.append((f"{name}.{key}", value))
+    return found
 
 
 def load_case(

@@ -29,6 +29,11 @@ class ConvergenceError(SimulationError):
     """Newton's method did not converge."""
 
 
+class BareNumberWarning(UserWarning):
+    """A bare number in a case file that is most likely not meant in SI units (e.g. a length
+    of 5, which is 5 m)."""
+
+
 def close_match_hint(name: str, candidates: Iterable[str]) -> str:
     """Return ``" Did you mean 'x'?"`` for the closest candidate, or ``""``."""
     matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)

@@ -32,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from ._version import __version__
+from .provenance import provenance
 
 #: Units and descriptions of every recorded variable (SI).
 VARIABLES: dict[str, tuple[str, str]] = {
@@ -172,7 +173,7 @@ class Recorder:
         ds["time"].attrs.update(units="s", long_name="simulated time")
         ds.attrs.update(
             {"title": "sealehl results", "sealehl_version": __version__,
-             "citations": "\n".join(CITATIONS), "status": "completed"}
+             "citations": "\n".join(CITATIONS), "status": "completed", **provenance()}
         )
         ds.attrs.update(attrs or {})
         return ds

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .budget import check_mesh, check_work
 from .case import Case, case_to_toml, load_case
 from .errors import CaseError, SimulationError
 from .motion_from_case import motion_for_case
@@ -22,7 +23,10 @@ from .solver.stepping import StepControl, StepInfo, run_steps
 
 
 def build_model(case: Case):
-    """The model object for a case: the rigid-pad film model or the coupled seal model."""
+    """The model object for a case: the rigid-pad film model or the coupled seal model.
+
+    A case whose estimated work exceeds its ``solver`` limits is refused first (CaseError)."""
+    check_work(case)
     if case.geometry.kind == "slider":
         return _build_slider(case)
     case.require_seal_sections()
@@ -95,6 +99,7 @@ def _build_seal(case: Case):
 
     g = case.geometry
     mesh = mesh_for_case(case)
+    check_mesh(mesh, case)
     material = material_from_case(case.material)
     E = small_strain_moduli(material)[2]
     l_c = g.contact_element_size
@@ -227,7 +232,8 @@ def simulate(
     bar = _ProgressBar(case.end_time) if progress else None
     if bar:
         consumers.append(bar)
-    control = StepControl(case.solver.dt_initial, case.solver.dt_max, case.solver.dt_min)
+    control = StepControl(case.solver.dt_initial, case.solver.dt_max, case.solver.dt_min,
+                          max_steps=case.solver.max_steps)
     failure = None
     try:
         for info in run_steps(model, case.end_time, control, model.motion.kinks,

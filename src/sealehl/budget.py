@@ -1,0 +1,125 @@
+"""The work a case asks for, estimated before anything is meshed or stepped.
+
+A case that is valid field by field can still ask for more than a machine can do: a bare
+``diameter = 5`` is 5 m (SI), meshed at 80 um that is ~10^9 cells; an end time of 10^9 s at
+``dt_max = 20 ms`` is 5 x 10^10 steps. :func:`check_work` refuses such a case with a
+:class:`~sealehl.errors.CaseError` (exit code 2) that names the fields and the limit
+(``solver.max_cells``, ``solver.max_steps``) the user can raise.
+
+Cell count of a graded seal mesh (docs/geometry.md): the structured band of ``layers`` cells
+of side ``l_c`` under a film zone of length ``L_f``, then sizes growing with the distance r from
+the band, h(r) = min(l_c + g r, h_max), over the rest of the cross-section of area A. With the
+region at distance r from the band a stadium of perimeter 2 L_f + pi r,
+
+    N ~ L_f / l_c * layers + integral (2 L_f + pi r) / h(r)^2 dr,
+
+up to the r where the stadium's area reaches A. It is an estimate (within a factor ~2 of gmsh's
+count on the bundled meshes, tests/test_budget.py), good enough to tell 10^3 from 10^7.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import CaseError
+
+
+@dataclass(frozen=True)
+class Work:
+    """Estimated size of a run."""
+
+    cells: float  # finite elements of the seal mesh (0 for the rigid pad)
+    film_nodes: float
+    min_steps: float  # end time / dt_max: the fewest steps the stepper can take
+
+
+def graded_cells(area: float, film_length: float, fine: float, coarse: float, growth: float,
+                 layers: int) -> float:
+    """Estimated quad count of a graded mesh of a cross-section (module docstring)."""
+    band = film_length / fine * layers
+    rest = max(area - film_length * fine * layers, 0.0)
+    if growth <= 0.0 or coarse <= fine:
+        return band + rest / fine**2
+    # stadium area a(r) = 2 L_f r + pi r^2 / 2 reaches `rest` at r_max
+    lf = film_length
+    r_max = (-2 * lf + math.sqrt(4 * lf**2 + 2 * math.pi * rest)) / math.pi
+    r_grade = min((coarse - fine) / growth, r_max)  # where h reaches h_max
+    r = np.linspace(0.0, r_grade, 2001)
+    h = fine + growth * r
+    graded = float(np.trapezoid((2 * lf + math.pi * r) / h**2, r))
+    graded_area = 2 * lf * r_grade + math.pi * r_grade**2 / 2
+    return band + graded + max(rest - graded_area, 0.0) / coarse**2
+
+
+def _polygon(points) -> tuple[float, float]:
+    xy = np.asarray(points, dtype=float)
+    x, y = xy[:, 0], xy[:, 1]
+    area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+    return area, float(np.sum(np.hypot(np.diff(x), np.diff(y))))
+
+
+def estimate_work(case) -> Work:
+    """The :class:`Work` of a case (nothing is meshed or read)."""
+    g = case.geometry
+    min_steps = case.end_time / case.solver.dt_max
+    if g.kind == "slider":
+        return Work(0.0, float(g.nodes), min_steps)
+    if g.kind == "mesh":  # a user's mesh: its size is known once read (checked then)
+        return Work(0.0, 0.0, min_steps)
+    fine = g.contact_element_size
+    if g.kind == "oring":
+        coarse = g.element_size if g.element_size is not None else g.diameter / 40
+        area = math.pi * g.diameter**2 / 4
+        film = 2 * (g.contact_half_width if g.contact_half_width is not None
+                    else 0.25 * g.diameter)
+        layers = g.contact_layers
+    elif g.kind == "rectangle":
+        area, film = g.length * g.height, g.length
+        coarse, layers = g.element_size or fine, 0  # rectangle_mesh: uniform by default
+    else:  # lip: the film segment's length along the polyline
+        area, _ = _polygon(g.points)
+        a, b = g.film_segment
+        pts = g.points[min(a, b): max(a, b) + 1] if len(g.points) > 1 else g.points
+        film = _polygon(pts)[1] if len(pts) > 1 else fine
+        coarse = g.element_size or float(np.ptp(np.asarray(g.points), axis=0).max()) / 20
+        layers = 0
+    coarse = max(coarse, fine)
+    cells = graded_cells(area, film, fine, coarse, g.growth, layers)
+    return Work(cells, film / fine, min_steps)
+
+
+def check_work(case) -> Work:
+    """Raise :class:`CaseError` for a case whose estimated work exceeds its solver limits."""
+    work = estimate_work(case)
+    s = case.solver
+    if work.min_steps > s.max_steps:
+        raise CaseError(
+            f"motion: the end time {case.end_time:.4g} s needs at least "
+            f"{work.min_steps:.3g} steps at solver.dt_max = {s.dt_max:.3g} s, more than "
+            f"solver.max_steps = {s.max_steps}: shorten the motion, or raise solver.dt_max or "
+            "solver.max_steps"
+        )
+    if work.cells > s.max_cells:
+        g = case.geometry
+        size = {"oring": f"geometry.diameter = {getattr(g, 'diameter', 0):.4g} m",
+                "rectangle": f"geometry.length x height = {getattr(g, 'length', 0):.4g} x "
+                             f"{getattr(g, 'height', 0):.4g} m",
+                "lip": "geometry.points"}.get(g.kind, "geometry")
+        raise CaseError(
+            f"{size} meshed at geometry.contact_element_size = {g.contact_element_size:.3g} m "
+            f"is about {work.cells:.2g} cells, more than solver.max_cells = {s.max_cells} "
+            "(a bare number is in SI units, metres: write \"5 mm\" for millimetres); give "
+            "coarser element sizes or raise solver.max_cells"
+        )
+    return work
+
+
+def check_mesh(mesh, case) -> None:
+    """Raise :class:`CaseError` for a mesh (e.g. a user's file) with more cells than allowed."""
+    n = len(mesh.cells)
+    if n > case.solver.max_cells:
+        raise CaseError(f"geometry: the mesh has {n} cells, more than solver.max_cells = "
+                        f"{case.solver.max_cells}: coarsen it or raise solver.max_cells")
