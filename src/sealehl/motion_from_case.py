@@ -14,14 +14,20 @@ import re
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from .errors import CaseError
 from .protocol import MotionProtocol, PiecewiseLinear, Sine, Stroke
+from .tables import check_increasing, read_rows, require_rows
 from .units import to_si
 
 if TYPE_CHECKING:
     from .case import Motion
 
 __all__ = ["motion_for_case", "read_velocity_csv"]
+
+#: Largest rod speed a velocity table may give [m/s] (hydraulic rods move at most ~10 m/s).
+MAX_SPEED = 1e3
 
 #: A unit in a header cell: "time [ms]", "velocity (mm/s)".
 _HEADER_UNIT = re.compile(r"[\[(]\s*([^\])]+?)\s*[\])]\s*$")
@@ -37,49 +43,38 @@ def _column_scale(cell: str, dimension: str, field: str, where: str) -> float:
 def read_velocity_csv(path: str | Path, field: str = "motion.file") -> PiecewiseLinear:
     """Read a rod-velocity table: two columns, time and velocity, linear in between.
 
-    Separators: comma, semicolon, tab or spaces; ``#`` starts a comment. One header line is
-    allowed; a unit in brackets there converts its column (``time [ms], velocity [mm/s]``),
-    otherwise the columns are SI (s, m/s). Times must start at 0 and increase strictly.
+    Read by :func:`sealehl.tables.read_rows` (UTF-8 text; separators comma, semicolon, tab or
+    spaces; ``#`` starts a comment). One header line is allowed; a unit in brackets there
+    converts its column (``time [ms], velocity [mm/s]``), otherwise the columns are SI (s, m/s).
+    Every cell finite; times start at 0 and increase strictly, consecutive times at least
+    :data:`sealehl.tables.RESOLUTION` of the end time apart; speeds at most
+    :data:`MAX_SPEED`.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CaseError(f"{field} = {str(path)!r}: cannot be read ({exc.strerror})") from None
+    table = read_rows(path, field, columns=2)
     scales = (1.0, 1.0)
-    rows: list[tuple[float, float]] = []
-    header_seen = False
-    for lineno, line in enumerate(text.splitlines(), 1):
-        body = line.split("#", 1)[0].strip()
-        if not body:
-            continue
-        cells = [c.strip() for c in re.split(r"[,;\t]", body)]
-        if len(cells) == 1:
-            cells = body.split()
-        where = f"{path.name} line {lineno}"
-        try:
-            values = [float(c) for c in cells[:2]]
-        except ValueError:
-            if rows or header_seen:
-                raise CaseError(f"{field}: {where}: not numbers: {body!r}") from None
-            header_seen = True  # the one header line
-            if len(cells) >= 2:
-                scales = (_column_scale(cells[0], "time", field, where),
-                          _column_scale(cells[1], "velocity", field, where))
-            continue
-        if len(cells) < 2:
-            raise CaseError(f"{field}: {where}: expected two columns (time, velocity), got "
-                            f"{body!r}")
-        t, v = values[0] * scales[0], values[1] * scales[1]
-        if not rows and t != 0.0:
-            raise CaseError(f"{field}: {where}: the first time must be 0, got {values[0]}")
-        if rows and not t > rows[-1][0]:
-            raise CaseError(f"{field}: {where}: times must increase strictly, got "
-                            f"{rows[-1][0]} s then {t} s")
-        rows.append((t, v))
-    if len(rows) < 2:
-        raise CaseError(f"{field}: {path.name} has {len(rows)} data rows; need at least 2")
-    return PiecewiseLinear.from_points(rows)
+    if table.header is not None and len(table.header) >= 2:
+        where = f"{path.name} line {table.header_line}"
+        scales = (_column_scale(table.header[0], "time", field, where),
+                  _column_scale(table.header[1], "velocity", field, where))
+    require_rows(table, 2)
+    data = table.numbers((0, 1)) * np.array(scales)
+    lines = table.lines
+    for k, what in ((0, "time"), (1, "velocity")):
+        bad = np.flatnonzero(~np.isfinite(data[:, k]))
+        if bad.size:
+            raise CaseError(f"{table.where(lines[bad[0]])}: the {what} overflows once converted "
+                            f"to SI ({float(data[bad[0], k])!r})")
+    t, v = data[:, 0], data[:, 1]
+    if t[0] != 0.0:
+        raise CaseError(f"{table.where(lines[0])}: the first time must be 0, got "
+                        f"{float(t[0] / scales[0])!r}")
+    fast = np.flatnonzero(np.abs(v) > MAX_SPEED)
+    if fast.size:
+        raise CaseError(f"{table.where(lines[fast[0]])}: velocity {float(v[fast[0]])!r} m/s; allowed "
+                        f"|v| <= {MAX_SPEED:g} m/s")
+    check_increasing(table, t, "times")
+    return PiecewiseLinear.from_points(zip(t.tolist(), v.tolist(), strict=True))
 
 
 def motion_for_case(motion: Motion, base_dir: str | Path | None = None) -> MotionProtocol:

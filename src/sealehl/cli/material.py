@@ -3,18 +3,38 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from . import app
+from ._output import check_output_folder
 
 material_app = typer.Typer(
     help="Fit rubber material laws to test data (hyperelastic, Prony series).",
     no_args_is_help=True,
 )
 app.add_typer(material_app, name="material")
+
+
+def _check_finite(d: dict, command: str) -> None:
+    """CaseError (exit 2) when a fit's result holds a NaN or inf: never reported as success."""
+    def walk(v, key):
+        if isinstance(v, dict):
+            for k, x in v.items():
+                walk(x, k)
+        elif isinstance(v, list | tuple):
+            for x in v:
+                walk(x, key)
+        elif isinstance(v, float) and not math.isfinite(v):
+            from ..errors import CaseError
+
+            raise CaseError(f"{command}: the fit gave {key} = {v!r}; the data do not determine "
+                            "a usable fit (check their ranges and units)")
+
+    walk(d, "")
 
 
 @material_app.command("fit")
@@ -49,20 +69,32 @@ def fit_command(
             f"--model {model!r}: unknown.{close_match_hint(model, law_names())} "
             f"Allowed: {', '.join(law_names())}"
         )
-    lam, P, modes = read_stress_stretch_csv(data)
+    if out is not None:
+        check_output_folder(out)
+    if not (math.isfinite(poisson) and 0.0 < poisson < 0.5):
+        raise CaseError(f"--poisson {poisson!r}: must lie in (0, 0.5), e.g. 0.49")
+    lam, P, modes = read_stress_stretch_csv(data, field="material fit DATA")
     D1 = None if d1 is None else to_si(d1, "inverse_pressure", field="--d1")
+    if D1 is not None and not (math.isfinite(D1) and D1 > 0.0):
+        raise CaseError(f"--d1 {d1!r}: must be a positive finite compressibility, e.g. "
+                        "\"0.0257 1/MPa\"")
     result = fit_hyperelastic(lam, P, modes, model=model, D1=D1, poisson=poisson,
                               weighting=weighting)
+    d = result.as_dict()
+    _check_finite(d, "material fit")
     plot = None
     if out is not None:
         from ..materials.plots import plot_hyperelastic_fit
 
-        others = [
-            fit_hyperelastic(lam, P, modes, model=m, D1=result.material.params["D1"])
-            for m in law_names() if m != model
-        ]
+        others = []
+        for m in law_names():
+            if m != model:
+                try:  # the other laws for comparison: one the data cannot fit is left out
+                    others.append(fit_hyperelastic(lam, P, modes, model=m,
+                                                   D1=result.material.params["D1"]))
+                except CaseError:
+                    pass
         plot = plot_hyperelastic_fit(lam, P, modes, [result, *others], Path(out) / "material_fit.png")
-    d = result.as_dict()
     if plot is not None:
         d["plot"] = str(plot)
     if json_:
@@ -100,17 +132,15 @@ def fit_prony_command(
 ) -> None:
     """Fit a non-negative Prony series to a DMA master curve (storage and loss modulus)."""
     from ..errors import CaseError
-    from ..materials.fitting import fit_prony, read_dma_csv
+    from ..materials.fitting import MAX_PER_DECADE, fit_prony, read_dma_csv
     from ..materials.viscoelastic import wlf_shift
 
-    f, Es, El = read_dma_csv(data)
-    if not per_decade > 0.0:
-        raise CaseError(f"--per-decade {per_decade!r}: must be positive (e.g. 1 or 2)")
-    result = fit_prony(f, Es, El, per_decade=per_decade)
-    d = result.as_dict()
-    shift = None
+    if not (math.isfinite(per_decade) and 0.0 < per_decade <= MAX_PER_DECADE):
+        raise CaseError(f"--per-decade {per_decade!r}: must lie in 0 < per-decade <= "
+                        f"{MAX_PER_DECADE:g} (e.g. 1 or 2)")
     if (wlf is None) != (temperature is None):
         raise CaseError("--wlf C1,C2,T_ref and --temperature T go together; give both or neither")
+    shift = None
     if wlf is not None:
         try:
             C1, C2, T_ref = (float(x) for x in wlf.split(","))
@@ -118,9 +148,31 @@ def fit_prony_command(
             raise CaseError(
                 f"--wlf {wlf!r}: expected three numbers C1,C2,T_ref_degC, e.g. 17.44,51.6,20"
             ) from None
-        shift = wlf_shift(temperature, T_ref, C1, C2)
+        if not all(math.isfinite(x) for x in (C1, C2, T_ref, temperature)):
+            raise CaseError(f"--wlf {wlf!r} --temperature {temperature!r}: C1, C2, T_ref and "
+                            "the temperature must be finite numbers, e.g. 17.44,51.6,20")
+        if not -273.15 <= temperature <= 1000.0 or not -273.15 <= T_ref <= 1000.0:
+            raise CaseError(f"--wlf {wlf!r} --temperature {temperature!r}: temperatures are in "
+                            "degC and must lie in -273.15 .. 1000")
+        try:
+            shift = wlf_shift(temperature, T_ref, C1, C2)
+        except OverflowError:
+            shift = math.inf
+        if not (math.isfinite(shift) and shift > 0.0):
+            raise CaseError(f"--wlf {wlf!r} --temperature {temperature!r}: the shift factor a_T "
+                            f"= {shift!r} is not a positive finite number")
+    if out is not None:
+        check_output_folder(out)
+    f, Es, El = read_dma_csv(data, field="material fit-prony DATA")
+    result = fit_prony(f, Es, El, per_decade=per_decade)
+    d = result.as_dict()
+    if wlf is not None:
         d["wlf"] = {"C1": C1, "C2_K": C2, "T_ref_C": T_ref, "temperature_C": temperature,
                     "a_T": shift, "tau_at_temperature_s": (result.tau * shift).tolist()}
+        if not all(math.isfinite(t) for t in d["wlf"]["tau_at_temperature_s"]):
+            raise CaseError(f"--wlf {wlf!r} --temperature {temperature!r}: the shifted "
+                            f"relaxation times overflow (a_T = {shift:.3g})")
+    _check_finite(d, "material fit-prony")
     plot = None
     if out is not None:
         from ..materials.plots import plot_prony_fit

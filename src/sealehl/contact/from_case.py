@@ -21,6 +21,7 @@ import numpy as np
 
 from ..case import resolve_input_file
 from ..errors import CaseError
+from ..tables import check_file_name, read_table
 from . import psd as _psd
 from .persson import ContactTable, NoContact, contact_curves, effective_modulus
 
@@ -40,30 +41,13 @@ GROUND_STEEL_FILE = "rod_psd_ground_steel.csv"
 
 
 def _read_numeric_csv(path: Path, field: str, ncols: int) -> np.ndarray:
-    rows = []
-    header_seen = False
-    for lineno, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-        text = line.split("#", 1)[0].strip()
-        if not text:
-            continue
-        parts = [x.strip() for x in text.replace(";", ",").replace("\t", ",").split(",")]
-        if len(parts) == 1:
-            parts = text.split()
-        try:
-            vals = [float(x) for x in parts]
-        except ValueError:
-            if not rows and not header_seen:  # one header line is allowed
-                header_seen = True
-                continue
-            raise CaseError(f"{field}: {path.name} line {lineno}: not numbers: {text!r}") from None
-        if len(vals) < ncols:
-            raise CaseError(
-                f"{field}: {path.name} line {lineno}: expected {ncols} columns, got {len(vals)}"
-            )
-        rows.append(vals[:ncols])
-    if len(rows) < 3:
-        raise CaseError(f"{field}: {path.name} has {len(rows)} data rows; need at least 3")
-    return np.array(rows)
+    """The first ``ncols`` columns of a numeric table (:func:`sealehl.tables.read_table`)."""
+    return read_table(path, field, ncols, min_rows=3)
+
+
+#: Bounds of a PSD table: wavenumbers [rad/m] (1 km to 0.1 nm wavelengths and beyond) and C.
+PSD_Q_RANGE = (1e-3, 1e12)
+PSD_C_RANGE = (1e-80, 1.0)
 
 
 def read_psd_csv(path: str | Path, convention: str = "persson",
@@ -74,6 +58,15 @@ def read_psd_csv(path: str | Path, convention: str = "persson",
     q, C = data[:, 0], data[:, 1]
     if np.any(q <= 0) or np.any(C <= 0):
         raise CaseError(f"{field}: {path.name}: q and C must be positive")
+    for values, what, (lo, hi) in ((q, "wavenumbers q [rad/m]", PSD_Q_RANGE),
+                                   (C, "PSD values C [m^4]", PSD_C_RANGE)):
+        if np.any(values < lo) or np.any(values > hi):
+            raise CaseError(f"{field}: {path.name}: {what} must lie in {lo:g} .. {hi:g}, got "
+                            f"{values.min():.3g} .. {values.max():.3g}")
+    lq = np.sort(np.log(q))
+    if np.any(np.diff(lq) < 1e-9):
+        raise CaseError(f"{field}: {path.name}: two wavenumbers q are equal or less than 1e-9 "
+                        "apart relatively; each q may appear once")
     if convention == "surface-topography":
         C = C / (2 * math.pi) ** 2
     elif convention != "persson":
@@ -89,13 +82,10 @@ def read_profile_psd(path: str | Path, field: str = "rod.profile_file") -> _psd.
     """2D PSD from a measured surface: a line scan (CSV x, z in m → C_1D → inverse Abel) or any
     topography file SurfaceTopography reads (a line scan likewise, a 2D map directly)."""
     path = Path(path)
-    if path.suffix.lower() in (".csv", ".txt", ".dat") and _looks_like_xz(path):
-        xz = _read_numeric_csv(path, field, 2)
-        try:
-            q, c1 = _psd.psd_from_profile(xz[:, 0], xz[:, 1])
-        except ValueError as exc:
-            raise CaseError(f"{field}: {path.name}: {exc}") from None
-        return _psd.psd_1d_to_2d(q, c1, source=f"{path.name} (line scan, 1D -> 2D)")
+    check_file_name(path, field)
+    suffix = path.suffix.lower()
+    if suffix == ".csv" or (suffix in (".txt", ".dat") and _looks_like_xz(path, field)):
+        return _line_scan_psd(path, field)
     try:
         from SurfaceTopography import read_topography
     except ImportError:
@@ -118,11 +108,54 @@ def read_profile_psd(path: str | Path, field: str = "rod.profile_file") -> _psd.
     return _psd.from_table(q[ok], c_st[ok] / (2 * math.pi) ** 2, source=f"{path.name} (2D map)")
 
 
-def _looks_like_xz(path: Path) -> bool:
+def _looks_like_xz(path: Path, field: str = "rod.profile_file") -> bool:
+    """Whether a .txt/.dat file is a numeric x,z table (else SurfaceTopography reads it)."""
     try:
-        return _read_numeric_csv(path, "rod.profile_file", 2).shape[1] == 2
+        return _read_numeric_csv(path, field, 2).shape[1] == 2
     except CaseError:
         return False
+
+
+#: Bounds of a line scan [m]: heights, and the smallest and largest point spacing.
+PROFILE_MAX_HEIGHT = 1.0
+PROFILE_DX_RANGE = (1e-12, 1.0)
+#: A line scan whose rms height (after removing the mean and tilt) is below this is flat [m].
+PROFILE_MIN_RMS = 1e-15
+
+
+def _line_scan_psd(path: Path, field: str) -> _psd.PSD:
+    """2D PSD of an x,z line scan in metres (a CSV table; uniform x; at least 16 points)."""
+    xz = read_table(path, field, 2, min_rows=16, increasing=0, increasing_label="x")
+    x, z = xz[:, 0], xz[:, 1]
+    if np.max(np.abs(z)) > PROFILE_MAX_HEIGHT:
+        raise CaseError(f"{field}: {path.name}: heights z up to {np.max(np.abs(z)):.3g} m; "
+                        f"allowed |z| <= {PROFILE_MAX_HEIGHT:g} m (the columns are x, z in "
+                        "metres)")
+    dx = (x[-1] - x[0]) / (x.size - 1)
+    lo, hi = PROFILE_DX_RANGE
+    if not lo <= dx <= hi:
+        raise CaseError(f"{field}: {path.name}: point spacing dx = {dx:.3g} m; allowed "
+                        f"{lo:g} .. {hi:g} m (the columns are x, z in metres)")
+    flat = (f"{field}: {path.name}: the profile has no roughness to speak of: the heights are "
+            "constant or a straight line (after removing the mean and tilt, rms {:.3g} m)")
+    rough = float(np.sqrt(np.mean((z - np.polyval(np.polyfit(x, z, 1), x)) ** 2)))
+    if rough <= max(PROFILE_MIN_RMS, 1e-9 * float(np.max(np.abs(z)))):
+        raise CaseError(flat.format(rough))
+    try:
+        q, c1 = _psd.psd_from_profile(x, z)
+    except ValueError as exc:
+        raise CaseError(f"{field}: {path.name}: {exc}") from None
+    ok = np.isfinite(c1) & (c1 > 0.0)
+    if np.count_nonzero(ok) < 3:
+        raise CaseError(flat.format(rough) + f"; its spectrum has {np.count_nonzero(ok)} "
+                        "positive bins, at least 3 needed")
+    if not ok.all():  # a bin that is exactly zero (a pure tone, a quantized scan): drop it
+        q, c1 = q[ok], c1[ok]
+    try:
+        return _psd.psd_1d_to_2d(q, c1, source=f"{path.name} (line scan, 1D -> 2D)")
+    except ValueError as exc:
+        raise CaseError(f"{field}: {path.name}: no usable spectrum from this profile "
+                        f"({exc})") from None
 
 
 def ground_steel_psd() -> _psd.PSD:

@@ -14,6 +14,7 @@ is read with gmsh itself, so the node/set extraction is the same as for the para
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -23,28 +24,58 @@ from . import _gmsh
 from .mesh import Mesh
 
 
-def read_msh(path: str | Path, *, scale: float = 1.0) -> Mesh:
+def read_msh(path: str | Path, *, scale: float = 1.0, field: str = "geometry.file") -> Mesh:
     """Read a gmsh ``.msh`` file into a :class:`Mesh`.
 
     ``scale`` multiplies the file's coordinates to give metres (``1e-3`` for a file in mm).
+    ``field`` names the file in messages (the case field ``geometry.file``). Before gmsh sees
+    it, the file must be non-empty and start like a gmsh mesh (``$MeshFormat``, or ``$NOD`` of
+    MSH 1): an empty, binary or other file is a CaseError, not a gmsh crash.
     """
+    if "\x00" in str(path):
+        raise CaseError(f"{field} = {str(path)!r}: a file name cannot contain a NUL byte")
     p = Path(path)
-    what = f"mesh file {str(p)!r}"
-    if not (isinstance(scale, int | float) and scale > 0.0):
+    what = f"{field} = {str(p)!r}: mesh file"
+    if not (isinstance(scale, int | float) and math.isfinite(scale) and scale > 0.0):
         raise CaseError(f"{what}: scale = {scale!r} must be a positive number (1e-3 for mm)")
     if not p.is_file():
         raise CaseError(f"{what}: no such file")
     if p.suffix.lower() != ".msh":
         raise CaseError(f"{what}: expected a gmsh .msh file (suffix .msh), got {p.suffix!r}")
+    _check_msh_start(p, what)
     with _gmsh.gmsh_session("msh") as gmsh:
         try:
             gmsh.merge(str(p))
         except Exception as exc:  # noqa: BLE001 - gmsh raises a bare Exception
             raise CaseError(f"{what}: gmsh cannot read it ({exc})") from None
-        mesh = _gmsh.extract_mesh(gmsh, what)
+        try:
+            mesh = _gmsh.extract_mesh(gmsh, what)
+        except CaseError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - e.g. a group name that is not UTF-8
+            raise CaseError(f"{what}: gmsh cannot read it ({type(exc).__name__}: {exc})") from None
+    nodes = mesh.nodes * scale if scale != 1.0 else mesh.nodes
+    if not np.all(np.isfinite(nodes)):
+        raise CaseError(f"{what}: node coordinates that are not finite numbers (NaN or inf"
+                        f"{', after scale = ' + repr(scale) if scale != 1.0 else ''})")
     if scale == 1.0:
         return mesh
-    return Mesh(mesh.nodes * scale, mesh.cells, mesh.node_sets, mesh.edge_sets)
+    return Mesh(nodes, mesh.cells, mesh.node_sets, mesh.edge_sets)
+
+
+def _check_msh_start(p: Path, what: str) -> None:
+    """CaseError unless the file is non-empty and begins like a gmsh mesh file."""
+    try:
+        with p.open("rb") as fh:
+            head = fh.read(4096)
+    except OSError as exc:
+        raise CaseError(f"{what}: cannot be read ({exc.strerror or exc})") from None
+    if not head.strip():
+        raise CaseError(f"{what}: the file is empty")
+    start = head.lstrip()
+    if not (start.startswith((b"$MeshFormat", b"$NOD"))):
+        raise CaseError(f"{what}: not a gmsh mesh (a .msh file starts with $MeshFormat); "
+                        f"it starts with {start[:24]!r}")
 
 
 def write_msh(mesh: Mesh, path: str | Path) -> Path:

@@ -32,7 +32,6 @@ rubber is incompressible.
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -223,6 +222,7 @@ def fit_hyperelastic(
         raise CaseError(
             f"fit {model!r}: needs at least {len(LAWS[model].params)} data points, got {lam.size}"
         )
+    _check_fit_data(lam, P)
     A = np.zeros((lam.size, len(LAWS[model].params)))
     for m in set(modes.tolist()):
         sel = modes == m
@@ -235,10 +235,22 @@ def fit_hyperelastic(
         w = np.ones_like(P)
     else:
         raise CaseError(f"fit weighting {weighting!r}: allowed 'absolute' or 'relative'")
-    c, *_ = np.linalg.lstsq(A * w[:, None], P * w, rcond=None)
+    try:
+        c, *_ = np.linalg.lstsq(A * w[:, None], P * w, rcond=None)
+    except np.linalg.LinAlgError as exc:
+        raise CaseError(f"fit {model!r}: the least-squares problem cannot be solved ({exc}); "
+                        "check the stretch and stress columns") from None
     compressible = D1 is not None
     if compressible:
+        if not (np.isfinite(D1) and D1 > 0.0):
+            raise CaseError(f"fit: D1 = {D1!r} 1/Pa must be a positive finite number")
+        if not (np.all(np.isfinite(c)) and np.max(np.abs(c)) > 0.0):
+            raise CaseError(f"fit {model!r}: the data do not determine the constants "
+                            f"(incompressible fit {c.tolist()})")
         c = _refine_compressible(model, lam, P, modes, w, c, float(D1))
+    if not np.all(np.isfinite(c)):
+        raise CaseError(f"fit {model!r}: the fit gave non-finite constants {c.tolist()}; the "
+                        "data do not determine a usable law")
     params = dict(zip(LAWS[model].params, c.tolist()))
     G = LAWS[model].shear(params)
     if not G > 0.0:
@@ -260,14 +272,31 @@ def fit_hyperelastic(
     for m in set(modes.tolist()):
         sel = modes == m
         rel[sel] = resid[sel] / max(float(np.max(np.abs(P[sel]))), 1e-300)
+    errors = [float(np.sqrt(np.mean(r**2))) for r in (resid, rel, comp)]
+    if not all(np.isfinite(errors)):
+        raise CaseError(f"fit {model!r}: the fitted law does not give finite stresses at the "
+                        f"data (rms errors {errors}); the data do not determine a usable law")
     return HyperelasticFit(
         material=hyper,
-        rms_error=float(np.sqrt(np.mean(resid**2))),
-        rms_relative_error=float(np.sqrt(np.mean(rel**2))),
-        rms_error_compressible=float(np.sqrt(np.mean(comp**2))),
+        rms_error=errors[0],
+        rms_relative_error=errors[1],
+        rms_error_compressible=errors[2],
         stability=drucker_stability(hyper),
         D1_source=source,
     )
+
+
+def _check_fit_data(lam: np.ndarray, P: np.ndarray) -> None:
+    if lam.shape != P.shape or lam.ndim != 1:
+        raise CaseError(f"fit: stretch and stress need equal 1D shapes, got {lam.shape}, "
+                        f"{P.shape}")
+    lo, hi = STRETCH_RANGE
+    if not (np.all(np.isfinite(lam)) and np.all((lam >= lo) & (lam <= hi))):
+        raise CaseError(f"fit: stretches must lie in {lo:g} .. {hi:g}, got {float(lam.min())!r} .. "
+                        f"{float(lam.max())!r}")
+    if not (np.all(np.isfinite(P)) and np.all(np.abs(P) <= MAX_STRESS)):
+        raise CaseError(f"fit: stresses must be finite with |stress| <= {MAX_STRESS:g} Pa, got "
+                        f"{float(P.min())!r} .. {float(P.max())!r}")
 
 
 def _refine_compressible(model, lam, P, modes, w, c0, D1) -> np.ndarray:
@@ -361,13 +390,31 @@ def fit_prony(
     f = np.asarray(frequency_Hz, dtype=float)
     Es = np.asarray(storage, dtype=float)
     El = np.asarray(loss, dtype=float)
+    if not (f.ndim == 1 and f.size >= 1 and f.shape == Es.shape == El.shape):
+        raise CaseError(f"prony fit: frequency, storage and loss need equal 1D shapes, got "
+                        f"{f.shape}, {Es.shape}, {El.shape}")
+    for values, what, (lo_, hi_) in ((f, "frequencies [Hz]", FREQUENCY_RANGE),
+                                     (Es, "storage moduli [Pa]", MODULUS_RANGE),
+                                     (El, "loss moduli [Pa]", (0.0, MODULUS_RANGE[1]))):
+        if not (np.all(np.isfinite(values)) and np.all((values >= lo_) & (values <= hi_))):
+            raise CaseError(f"prony fit: {what} must lie in {lo_:g} .. {hi_:g}, got "
+                            f"{float(values.min())!r} .. {float(values.max())!r}")
     w = 2.0 * np.pi * f
     if tau is None:
+        if not (np.isfinite(per_decade) and 0.0 < per_decade <= MAX_PER_DECADE):
+            raise CaseError(f"prony fit: per_decade = {per_decade!r}; allowed 0 < per_decade "
+                            f"<= {MAX_PER_DECADE:g}")
         lo = np.log10(1.0 / (2.0 * np.pi * f.max())) - 1.0
         hi = np.log10(1.0 / (2.0 * np.pi * f.min())) + 1.0
         n = max(int(np.ceil((hi - lo) * per_decade)) + 1, 1)
         tau = np.logspace(lo, hi, n)
     tau = np.asarray(tau, dtype=float)
+    if tau.size > MAX_PRONY_TERMS or 2 * f.size * (tau.size + 1) > MAX_PRONY_MATRIX:
+        raise CaseError(
+            f"prony fit: {tau.size} relaxation times for {f.size} frequencies is too large a "
+            f"problem (at most {MAX_PRONY_TERMS} terms and {MAX_PRONY_MATRIX:g} matrix entries); "
+            "lower per_decade or thin the data"
+        )
     wt = w[:, None] * tau[None, :]
     d = 1.0 + wt**2
     A = np.vstack([
@@ -392,7 +439,11 @@ def fit_prony(
     fit = PronyFit(E_inf=float(x[0]), E=x[1:][keep], tau=tau[keep])
     Sf, Lf = fit.moduli(w)
     err = np.concatenate([(Sf - Es) / np.abs(Es), (Lf - El) / np.where(El != 0, np.abs(El), 1.0)])
-    return PronyFit(fit.E_inf, fit.E, fit.tau, rms_relative_error=float(np.sqrt(np.mean(err**2))))
+    rms = float(np.sqrt(np.mean(err**2)))
+    if not (np.isfinite(rms) and np.all(np.isfinite(x)) and fit.E0 > 0.0):
+        raise CaseError(f"prony fit: no usable series (E_0 = {fit.E0!r} Pa, rms relative error "
+                        f"{rms!r}); check the data")
+    return PronyFit(fit.E_inf, fit.E, fit.tau, rms_relative_error=rms)
 
 
 # --------------------------------------------------------------------------------------------
@@ -400,81 +451,70 @@ def fit_prony(
 # --------------------------------------------------------------------------------------------
 
 
-def _read_csv(path: str | Path, columns: tuple[str, ...]) -> list[tuple[int, dict]]:
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CaseError(f"data file {str(path)!r}: cannot be read ({exc.strerror})") from None
-    lines = [ln for ln in text.splitlines()]
-    rows = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]
-    if not rows:
-        raise CaseError(f"data file {str(path)!r}: empty; expected a header {','.join(columns)}")
-    header_line, header = rows[0]
-    names = [h.strip() for h in next(csv.reader([header]))]
-    missing = [c for c in columns if c not in names]
-    if missing:
-        from ..errors import close_match_hint
+#: Most relaxation times per decade of :func:`fit_prony`, most terms, most matrix entries.
+MAX_PER_DECADE = 10.0
+MAX_PRONY_TERMS = 1000
+MAX_PRONY_MATRIX = 5e7
 
-        hints = "".join(close_match_hint(m, names) for m in missing[:1])
+#: Accepted ranges of the data files' columns (beyond them the data are not rubber test data
+#: in SI units, and the fits overflow).
+STRETCH_RANGE = (0.01, 100.0)
+MAX_STRESS = 1e10  # [Pa]
+FREQUENCY_RANGE = (1e-30, 1e30)  # [Hz]
+MODULUS_RANGE = (1e-3, 1e13)  # [Pa]
+
+
+def _check_range(table, values, column: str, lo: float, hi: float, unit: str = "") -> None:
+    bad = np.flatnonzero((values < lo) | (values > hi))
+    if bad.size:
         raise CaseError(
-            f"data file {str(path)!r} line {header_line}: missing column(s) "
-            f"{', '.join(missing)}.{hints} Expected columns: {','.join(columns)}; got "
-            f"{','.join(names)}"
+            f"{table.where(table.lines[bad[0]])}, column {column!r}: {float(values[bad[0]])!r}; "
+            f"allowed {lo:g} .. {hi:g}{unit}"
         )
-    out = []
-    for lineno, line in rows[1:]:
-        values = [v.strip() for v in next(csv.reader([line]))]
-        if len(values) != len(names):
-            raise CaseError(
-                f"data file {str(path)!r} line {lineno}: {len(values)} values, expected "
-                f"{len(names)} ({','.join(names)})"
-            )
-        out.append((lineno, dict(zip(names, values))))
-    if not out:
-        raise CaseError(f"data file {str(path)!r}: no data rows after the header")
-    return out
 
 
-def _number(path, lineno: int, column: str, text: str, positive: bool = False) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise CaseError(
-            f"data file {str(path)!r} line {lineno}, column {column!r}: {text!r} is not a number"
-        ) from None
-    if not np.isfinite(v) or (positive and not v > 0.0):
-        need = "a positive number" if positive else "a finite number"
-        raise CaseError(
-            f"data file {str(path)!r} line {lineno}, column {column!r}: {text!r}; expected {need}"
-        )
-    return v
+def read_stress_stretch_csv(path: str | Path, field: str = "data file"
+                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Read ``stretch,stress_Pa,mode`` (nominal stress; mode uniaxial|biaxial|planar).
 
+    Read by :func:`sealehl.tables.read_rows` (UTF-8, a header naming the columns); stretches
+    in :data:`STRETCH_RANGE`, |stress| <= :data:`MAX_STRESS` Pa.
+    """
+    from ..tables import read_rows, require_rows
 
-def read_stress_stretch_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Read ``stretch,stress_Pa,mode`` (nominal stress; mode uniaxial|biaxial|planar)."""
-    rows = _read_csv(path, ("stretch", "stress_Pa", "mode"))
-    lam, P, modes = [], [], []
-    for lineno, r in rows:
-        lam.append(_number(path, lineno, "stretch", r["stretch"], positive=True))
-        P.append(_number(path, lineno, "stress_Pa", r["stress_Pa"]))
-        m = r["mode"].lower()
-        if m not in MODES:
+    table = read_rows(path, field, columns=("stretch", "stress_Pa", "mode"), header="required")
+    require_rows(table, 1)
+    data = table.numbers(("stretch", "stress_Pa"), positive=("stretch",))
+    lam, P = data[:, 0], data[:, 1]
+    _check_range(table, lam, "stretch", *STRETCH_RANGE, " (a stretch, not a strain)")
+    _check_range(table, P, "stress_Pa", -MAX_STRESS, MAX_STRESS, " Pa")
+    modes = []
+    for lineno, m in zip(table.lines, table.text("mode"), strict=True):
+        if m.lower() not in MODES:
             from ..errors import close_match_hint
 
             raise CaseError(
-                f"data file {str(path)!r} line {lineno}, column 'mode': {r['mode']!r} is not a "
-                f"test mode.{close_match_hint(m, MODES)} Allowed: {', '.join(MODES)}"
+                f"{table.where(lineno)}, column 'mode': {m!r} is not a test mode."
+                f"{close_match_hint(m.lower(), MODES)} Allowed: {', '.join(MODES)}"
             )
-        modes.append(m)
-    return np.array(lam), np.array(P), np.array(modes)
+        modes.append(m.lower())
+    return lam, P, np.array(modes)
 
 
-def read_dma_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Read ``frequency_Hz,storage_Pa,loss_Pa`` (a master curve, all values positive)."""
-    rows = _read_csv(path, ("frequency_Hz", "storage_Pa", "loss_Pa"))
-    cols = {c: [] for c in ("frequency_Hz", "storage_Pa", "loss_Pa")}
-    for lineno, r in rows:
-        for c, values in cols.items():
-            values.append(_number(path, lineno, c, r[c], positive=True))
-    return tuple(np.array(cols[c]) for c in cols)
+def read_dma_csv(path: str | Path, field: str = "data file"
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Read ``frequency_Hz,storage_Pa,loss_Pa`` (a master curve, all values positive).
+
+    Read by :func:`sealehl.tables.read_rows`; frequencies in :data:`FREQUENCY_RANGE`, moduli in
+    :data:`MODULUS_RANGE`.
+    """
+    from ..tables import read_rows, require_rows
+
+    names = ("frequency_Hz", "storage_Pa", "loss_Pa")
+    table = read_rows(path, field, columns=names, header="required")
+    require_rows(table, 1)
+    data = table.numbers(names, positive=names)
+    _check_range(table, data[:, 0], "frequency_Hz", *FREQUENCY_RANGE, " Hz")
+    for k in (1, 2):
+        _check_range(table, data[:, k], names[k], *MODULUS_RANGE, " Pa")
+    return data[:, 0], data[:, 1], data[:, 2]
