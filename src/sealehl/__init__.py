@@ -6,7 +6,8 @@ The public API (everything the CLI does is a function here):
 - :func:`simulate` — run a case, return the results as an :class:`xarray.Dataset`
 - :func:`run` — simulate and write ``results.nc``, ``timeseries.csv`` and plots to a folder;
   :func:`load_results` reads them back; :func:`stationary_variant` — the paper's stationary
-  comparison model of a case
+  comparison model of a case; :func:`resume` — continue a killed or interrupted run from its
+  checkpoint (``sealehl run --resume DIR``)
 - :func:`validate` — run the verification cases against their references
 - :func:`contact_table_for_case`, :func:`write_contact_files` — Persson contact curves of a case
   (what ``sealehl contact`` writes); :func:`contact_curves` for a spectrum and modulus
@@ -27,6 +28,7 @@ from .errors import CaseError, ConvergenceError, SealehlError, SimulationError
 _LAZY = {
     "simulate": "sealehl.simulation",
     "run": "sealehl.simulation",
+    "resume": "sealehl.simulation",
     "build_model": "sealehl.simulation",
     "stationary_variant": "sealehl.simulation",
     "load_results": "sealehl.results",
@@ -49,6 +51,7 @@ __all__ = [
     "contact_table_for_case",
     "load_case",
     "load_results",
+    "resume",
     "run",
     "simulate",
     "stationary_variant",

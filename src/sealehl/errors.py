@@ -29,6 +29,24 @@ class ConvergenceError(SimulationError):
     """Newton's method did not converge."""
 
 
+class OutputError(SimulationError):
+    """The results of a run could not be written (a full disk, a folder gone read-only); the
+    run is kept in its checkpoint and ``sealehl run --resume`` writes it again (exit code 1)."""
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped by Ctrl-C (SIGINT). ``dataset`` holds the steps computed so far
+    (``attrs["status"] == "interrupted"``, None when no step was done); ``out_dir`` is where
+    :func:`sealehl.run` wrote them and its checkpoint (None for :func:`sealehl.simulate`
+    without one); ``message`` says so in one line."""
+
+    def __init__(self, message: str, dataset=None, out_dir=None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.dataset = dataset
+        self.out_dir = out_dir
+
+
 class BareNumberWarning(UserWarning):
     """A bare number in a case file that is most likely not meant in SI units (e.g. a length
     of 5, which is 5 m)."""

@@ -120,6 +120,19 @@ class Recorder:
         self.frames: list[tuple[float, dict[str, np.ndarray]]] = []
         self._next_frame = 0  # index of the first frame time not yet reached
 
+    def contents(self) -> dict:
+        """What has been recorded (for a checkpoint; :meth:`restore` puts it back)."""
+        return {"series": self.series, "times": self.times, "snapshots": self.snapshots,
+                "frames": self.frames, "next_frame": self._next_frame}
+
+    def restore(self, contents: dict) -> None:
+        """Continue from :meth:`contents` of a recorder of the same case."""
+        self.series = {k: list(v) for k, v in contents["series"].items()}
+        self.times = list(contents["times"])
+        self.snapshots = list(contents["snapshots"])
+        self.frames = list(contents["frames"])
+        self._next_frame = int(contents["next_frame"])
+
     def is_snapshot(self, info) -> bool:
         """Whether the step ``info`` ends at a snapshot time."""
         return bool(info.is_output_time) and (
@@ -189,6 +202,100 @@ def write_timeseries_csv(ds: xr.Dataset, path: Path) -> None:
     np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.10g")
 
 
+#: Prefix of the temporary folders (and probe files) in an output folder: ``.sealehl-<pid>-``.
+TEMP_PREFIX = ".sealehl-"
+
+
+def _pid_alive(pid: int) -> bool:
+    if os.name != "posix":  # (os.kill(pid, 0) would signal it there): keep its folder
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):  # someone else's live process (or no way to tell)
+        return True
+    return True
+
+
+def remove_stale_temp(out_dir: str | Path) -> list[Path]:
+    """Remove the temporary folders of dead writers from ``out_dir``: ``.sealehl-<pid>-*``
+    whose process is gone (a run killed while writing), and those without a process id (from
+    sealehl versions before it was added). Returns what was removed."""
+    removed = []
+    try:
+        entries = list(Path(out_dir).glob(TEMP_PREFIX + "*"))
+    except OSError:
+        return removed
+    for path in entries:
+        pid = path.name[len(TEMP_PREFIX):].split("-", 1)[0]
+        if pid.isdigit() and _pid_alive(int(pid)):
+            continue
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path, ignore_errors=True)
+        else:
+            path.unlink(missing_ok=True)
+        removed.append(path)
+    return removed
+
+
+def os_reason(exc: BaseException) -> str:
+    """The short reason of an error from writing a file ("No space left on device"), also for
+    h5py's long messages that carry only an ``errno = 28`` inside."""
+    import re
+
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    code = getattr(exc, "errno", None)
+    if not code:
+        found = re.search(r"errno = (\d+)", str(exc))
+        code = int(found.group(1)) if found else None
+    if code:
+        return os.strerror(code)
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else ''}".strip()
+
+
+def check_output_folder(out_dir: str | Path) -> Path:
+    """Make sure the outputs can be written into ``out_dir`` before a run starts: the folder
+    is created if missing, a file is written into it and removed, and the NetCDF backend
+    (h5netcdf on h5py) writes a small file there. Removes stale temporary folders of killed
+    runs. Raises :class:`~sealehl.errors.CaseError` naming the folder and why."""
+    from .errors import CaseError
+
+    out = Path(out_dir)
+    where = f"output folder {str(out)!r}"
+    if "\x00" in str(out):
+        raise CaseError(f"{where}: a folder name cannot contain a NUL byte")
+    if out.exists() and not out.is_dir():
+        raise CaseError(f"{where}: is a file, not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CaseError(f"{where}: cannot be created ({exc.strerror or exc})") from None
+    try:
+        import h5netcdf  # noqa: F401
+        import h5py  # noqa: F401
+    except ImportError as exc:
+        raise CaseError(f"{where}: results.nc cannot be written, the NetCDF backend is missing "
+                        f"({exc}); install it with: pip install h5netcdf h5py") from None
+    remove_stale_temp(out)
+    probe = out / f"{TEMP_PREFIX}{os.getpid()}-probe.nc"
+    try:
+        xr.Dataset({"probe": ("x", np.zeros(1))}).to_netcdf(probe, engine="h5netcdf")
+    except OSError as exc:
+        raise CaseError(f"{where}: cannot be written ({os_reason(exc)})") from None
+    except Exception as exc:  # noqa: BLE001  (a broken backend: h5py without its library, ...)
+        raise CaseError(f"{where}: results.nc cannot be written by the NetCDF backend "
+                        f"({type(exc).__name__}: {exc})") from None
+    finally:
+        try:
+            probe.unlink(missing_ok=True)
+        except OSError:
+            pass
+    return out
+
+
 def write_results(ds: xr.Dataset, out_dir: str | Path, *, plots: bool = True,
                   extra=None, stationary: xr.Dataset | None = None) -> list[Path]:
     """Write ``results.nc``, ``timeseries.csv`` and (optionally) plots into ``out_dir``.
@@ -197,13 +304,16 @@ def write_results(ds: xr.Dataset, out_dir: str | Path, *, plots: bool = True,
     it goes into the group ``stationary`` of ``results.nc`` (read both back with
     :func:`load_results`), into ``timeseries_stationary.csv``, and dashed into the plots.
     Files are written into a temporary folder in the same parent and moved into place only
-    when all are complete, so a failure never leaves half-written files in ``out_dir``.
+    when all are complete (each by a rename), so a failure or a kill never leaves
+    half-written files in ``out_dir``; the temporary folder of a writer that was killed
+    (``.sealehl-<pid>-*``) is removed by the next write into the folder.
     ``extra(folder)`` may write more (e.g. the VTU series) into the temporary folder.
     Returns the paths written.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=".sealehl-", dir=out_dir))
+    remove_stale_temp(out_dir)  # of writers killed before they could remove theirs
+    tmp = Path(tempfile.mkdtemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-", dir=out_dir))
     try:
         ds.to_netcdf(tmp / "results.nc", engine="h5netcdf")
         write_timeseries_csv(ds, tmp / "timeseries.csv")

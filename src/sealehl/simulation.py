@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
+import threading
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -16,9 +18,12 @@ import xarray as xr
 
 from .budget import check_mesh, check_work
 from .case import Case, case_to_toml, load_case
-from .errors import CaseError, SimulationError
+from .checkpoint import FOLDER as CHECKPOINT_FOLDER
+from .checkpoint import STATIONARY as STATIONARY_FOLDER
+from .checkpoint import Checkpoint, Checkpointer, read_checkpoint
+from .errors import CaseError, OutputError, RunInterrupted, SimulationError
 from .motion_from_case import motion_for_case
-from .results import Recorder, frame_times, write_results
+from .results import Recorder, check_output_folder, frame_times, os_reason, write_results
 from .solver.stepping import StepControl, StepInfo, run_steps
 
 
@@ -70,7 +75,17 @@ def _build_slider(case: Case):
 
 
 def mesh_for_case(case: Case):
-    """The seal mesh of a case's ``[geometry]`` (gmsh; or a user's .msh file)."""
+    """The seal mesh of a case's ``[geometry]`` (gmsh; or a user's .msh file); a CaseError of
+    the mesh functions names the case field (``geometry.diameter``, not ``oring_mesh``)."""
+    from .case import geometry_error
+
+    try:
+        return _mesh_for_case(case)
+    except CaseError as exc:
+        raise geometry_error(exc, case.geometry.kind) from None
+
+
+def _mesh_for_case(case: Case):
     from . import geometry as geo
 
     g = case.geometry
@@ -192,6 +207,75 @@ class _ProgressBar:
         self._bar.stop()
 
 
+class _Sigint:
+    """Ctrl-C (SIGINT) during a run, in the main thread (elsewhere Python's own handling):
+    KeyboardInterrupt at once while a step is solved (the step is dropped), held back while an
+    accepted step is recorded or a checkpoint or the outputs are written (raised when that is
+    done, so the records stay whole), and ignored while an interrupted run is being saved.
+    One instance per process (:data:`_SIGINT`); entering it again nests."""
+
+    def __init__(self) -> None:
+        self._depth = 0
+        self._old = None
+        self._hold = 0
+        self._ignore = 0
+        self._pending = False
+
+    def __enter__(self):
+        if self._depth == 0 and threading.current_thread() is threading.main_thread() and (
+                signal.getsignal(signal.SIGINT) is signal.default_int_handler):
+            self._old = signal.signal(signal.SIGINT, self._handle)
+        self._depth += 1
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._depth -= 1
+        if self._depth == 0 and self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+            self._old = None
+            self._pending = False
+
+    def _handle(self, signum, frame) -> None:
+        if self._ignore:
+            return
+        if self._hold:
+            self._pending = True
+            return
+        raise KeyboardInterrupt
+
+    @contextlib.contextmanager
+    def held(self):
+        """Hold Ctrl-C back inside; raise it at the end (unless another exception is raised)."""
+        self._hold += 1
+        try:
+            yield
+        finally:
+            self._hold -= 1
+        if not self._hold and self._pending and not self._ignore:
+            self._pending = False
+            raise KeyboardInterrupt
+
+    @contextlib.contextmanager
+    def ignored(self):
+        """Ignore Ctrl-C inside (the interrupted run is being saved)."""
+        self._ignore += 1
+        try:
+            yield
+        finally:
+            self._ignore -= 1
+            self._pending = False
+
+
+_SIGINT = _Sigint()
+
+
+def _interrupt_message(ds, where: str) -> str:
+    if ds is None or ds.sizes.get("time", 0) == 0:
+        return "interrupted before the first step: nothing computed"
+    return (f"interrupted at t = {float(ds['time'].values[-1]):.6g} s after "
+            f"{ds.sizes['time'] - 1} steps; {where}")
+
+
 def simulate(
     case: Case | str | Path | None = None,
     *,
@@ -199,6 +283,8 @@ def simulate(
     progress: bool = False,
     hooks: Iterable[Callable[[StepInfo], None]] = (),
     fields: list | None = None,
+    checkpoint: str | Path | Checkpointer | None = None,
+    resume: str | Path | Checkpoint | None = None,
 ) -> xr.Dataset:
     """Run a case and return its results Dataset (DESIGN.md §7 variable names, SI units).
 
@@ -215,42 +301,98 @@ def simulate(
     fields
         A list that receives ``(time, model.fields(state))`` at the snapshot times, for models
         with a mesh (the VTU writer's input).
+    checkpoint
+        A folder for checkpoints of the run (``sealehl.checkpoint``): one every
+        ``output.checkpoint_interval`` seconds of wall-clock time and one when the run is
+        interrupted.
+    resume
+        A checkpoint folder (or an output folder holding ``.checkpoint/``): continue that run
+        (its case; give no ``case``). The result is the Dataset of the whole run, the same as
+        an uninterrupted run's.
 
     If the run fails, the Dataset holds every step computed so far and has
     ``attrs["status"] == "failed"`` with the reason in ``attrs["failure"]``; no exception is
-    raised for a failed simulation (invalid input still raises :class:`CaseError`).
+    raised for a failed simulation (invalid input still raises :class:`CaseError`). Ctrl-C
+    raises :class:`~sealehl.errors.RunInterrupted` (a KeyboardInterrupt) holding the steps so
+    far (``attrs["status"] == "interrupted"``), after writing a checkpoint if asked to.
     """
+    ckpt = None
+    if resume is not None:
+        if case is not None or overrides:
+            raise CaseError("resume: the case comes from the checkpoint; give no case or "
+                            "overrides with it")
+        ckpt = resume if isinstance(resume, Checkpoint) else read_checkpoint(resume)
+        case = ckpt.case()
     if not isinstance(case, Case):
         case = load_case(case, overrides)
-    model = build_model(case)
+    saver = checkpoint
+    if checkpoint is not None and not isinstance(checkpoint, Checkpointer):
+        saver = Checkpointer(checkpoint, case_to_toml(case, files_from=Path.cwd()),
+                             case.output.checkpoint_interval)
+    finished = ckpt is not None and ckpt.finished  # only the outputs were left to write
+    model = None if finished else build_model(case)
     frames = frame_times(case.end_time, case.output.frames)
     recorder = Recorder(model, case.output.snapshots, frames)
-    consumers = [recorder, *hooks]
+    start = None
+    if ckpt is not None:
+        recorder.restore(ckpt.recorder)
+        if fields is not None:
+            fields.extend(ckpt.fields)
+        start = None if finished else (ckpt.state, ckpt.stepper)
+    # the records (kept whole in a checkpoint), then the observers
+    data = [recorder]
     if fields is not None and hasattr(model, "fields"):
-        consumers.append(lambda info: fields.append((info.time, model.fields(info.state)))
-                         if recorder.is_snapshot(info) else None)
+        data.append(lambda info: fields.append((info.time, model.fields(info.state)))
+                    if recorder.is_snapshot(info) else None)
+    consumers = list(hooks)
     bar = _ProgressBar(case.end_time) if progress else None
     if bar:
         consumers.append(bar)
+    if saver is not None:
+        saver.recorder, saver.fields = recorder, fields
+        if start is not None:
+            saver.position = start
     control = StepControl(case.solver.dt_initial, case.solver.dt_max, case.solver.dt_min,
                           max_steps=case.solver.max_steps)
-    failure = None
-    try:
-        for info in run_steps(model, case.end_time, control, model.motion.kinks,
-                              case.output.snapshots):
-            for consumer in consumers:
-                consumer(info)
-    except SimulationError as exc:
-        failure = str(exc)
-    finally:
-        if bar:
-            bar(None)
+    failure = ckpt.failure if finished else None
+    interrupted = False
+    with _SIGINT:
+        try:
+            if not finished:
+                for info in run_steps(model, case.end_time, control, model.motion.kinks,
+                                      case.output.snapshots, start=start):
+                    with _SIGINT.held():
+                        for consumer in data:
+                            consumer(info)
+                        if saver is not None:
+                            saver.advance(info.state, info.stepper)
+                        for consumer in consumers:
+                            consumer(info)
+        except SimulationError as exc:
+            failure = str(exc)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            if bar:
+                bar(None)
+        if saver is not None:
+            saver.status = ("interrupted" if interrupted else "failed" if failure
+                            else "completed")
+            saver.failure = failure
     ds = recorder.dataset(
         {"case": case_to_toml(case), "case_title": case.title, "assumed_defaults": ""}
     )
     if failure:
         ds.attrs["status"] = "failed"
         ds.attrs["failure"] = failure
+    if interrupted:
+        ds.attrs["status"] = "interrupted"
+        where = "no checkpoint"
+        if saver is not None:
+            with _SIGINT, _SIGINT.ignored():
+                path = saver.save()
+            where = f"checkpoint in {saver.folder}" if path else "no checkpoint"
+        raise RunInterrupted(_interrupt_message(ds if recorder.times else None, where), ds)
     return ds
 
 
@@ -261,6 +403,8 @@ def run(
     overrides: list[str] | None = None,
     progress: bool = False,
     plots: bool | None = None,
+    hooks: Iterable[Callable[[StepInfo], None]] = (),
+    resume: str | Path | None = None,
 ) -> xr.Dataset:
     """Simulate a case and write ``results.nc``, ``timeseries.csv`` and plots to ``out_dir``.
 
@@ -268,31 +412,108 @@ def run(
     the group "stationary" of ``results.nc`` (dashed in the figures); its status is
     ``ds.attrs["stationary_status"]`` (and ``"stationary_failure"``).
 
+    The output folder is checked before the run (it can be created and written, the NetCDF
+    backend works; else :class:`CaseError`). While the run goes on, its checkpoint is kept in
+    ``out_dir/.checkpoint/`` (every ``output.checkpoint_interval`` seconds) and removed once
+    the outputs are written. ``resume=DIR`` continues the unfinished run of the output folder
+    ``DIR`` from its checkpoint (give no case) and writes its outputs there (:func:`resume`).
+
+    Ctrl-C writes the steps so far (``status = "interrupted"``) and the checkpoint, then raises
+    :class:`~sealehl.errors.RunInterrupted` (a KeyboardInterrupt). Outputs that cannot be
+    written at the end raise :class:`~sealehl.errors.OutputError`, the run kept in its
+    checkpoint. ``hooks`` receive every accepted :class:`StepInfo` (as for :func:`simulate`).
+
     Returns the Dataset; check ``ds.attrs["status"]`` (``"completed"`` or ``"failed"``).
     """
-    if not isinstance(case, Case):
+    ckpt = None
+    if resume is not None:
+        if case is not None or overrides:
+            raise CaseError(f"resume {str(resume)!r}: the case comes from the checkpoint; give "
+                            "no case or overrides with it")
+        out_dir = Path(resume)
+        if out_dir.name == CHECKPOINT_FOLDER:  # the checkpoint folder itself
+            out_dir = out_dir.parent
+        ckpt = read_checkpoint(out_dir)
+        case = ckpt.case()
+    elif not isinstance(case, Case):
         case = load_case(case, overrides)
+    out = check_output_folder(out_dir)  # before any work: CaseError naming the folder
+    folder = out / CHECKPOINT_FOLDER
+    if ckpt is None:
+        import shutil
+
+        shutil.rmtree(folder, ignore_errors=True)  # an unfinished earlier run's: a new run
+    saver = Checkpointer(folder, case_to_toml(case, files_from=Path.cwd()),
+                         case.output.checkpoint_interval)
     fields: list = []
-    stationary = None
-    # the stationary variant runs in a second process meanwhile (a second core; a separate
-    # interpreter, so user scripts without a __main__ guard are safe)
-    background = (_Background(stationary_variant(case)) if case.output.compare_stationary
-                  else contextlib.nullcontext())
-    with background as job:
-        # a row for each run (the child reports its steps through a file)
-        bar = (_ProgressBar(case.end_time, follow=job.progress if job else None)
-               if progress else None)
+    ds = stationary = None
+    with _SIGINT:
+        # the stationary variant runs in a second process meanwhile (a second core; a separate
+        # interpreter, so user scripts without a __main__ guard are safe)
+        background = (_Background(stationary_variant(case), folder / STATIONARY_FOLDER)
+                      if case.output.compare_stationary else contextlib.nullcontext())
         try:
-            ds = simulate(case, hooks=[bar] if bar else (), fields=fields)
-            if job:
-                stationary = job.result(wait=bar.refresh if bar else None)
-        finally:
-            if bar:
-                bar.stop()
-    if stationary is not None:
+            with background as job:
+                # a row for each run (the child reports its steps through a file)
+                bar = (_ProgressBar(case.end_time, follow=job.progress if job else None)
+                       if progress else None)
+                try:
+                    ds = simulate(None if ckpt else case, hooks=[*hooks, bar] if bar else hooks,
+                                  fields=fields, checkpoint=saver, resume=ckpt)
+                    if job:
+                        stationary = job.result(wait=bar.refresh if bar else None)
+                except KeyboardInterrupt as exc:
+                    with _SIGINT.ignored():
+                        if isinstance(exc, RunInterrupted):
+                            ds = exc.dataset
+                        elif ds is not None:  # done stepping, waiting for the stationary run
+                            ds.attrs["status"] = "interrupted"
+                            saver.save()  # (its status: completed, or failed)
+                        if job:
+                            stationary = job.interrupt()
+                        if bar:
+                            bar.stop()
+                            bar = None
+                        _save_interrupted(ds, stationary, out, saver, fields,
+                                          case.output.plots if plots is None else plots)
+                finally:
+                    if bar:
+                        bar.stop()
+        except CaseError:
+            if ckpt is None:
+                saver.discard()  # nothing was run
+            raise
+        _add_stationary_status(ds, stationary)
+        try:
+            with _SIGINT.held():
+                _write(ds, out, fields, stationary, case.output.plots if plots is None else plots)
+        except KeyboardInterrupt:  # (held back until the outputs were complete)
+            saver.discard()
+            raise RunInterrupted(f"interrupted after the results were written to {out}/ "
+                                 "(complete)", ds, out) from None
+        except Exception as exc:  # noqa: BLE001  (a full disk, a folder gone read-only, ...)
+            with _SIGINT.ignored():
+                raise _output_error(exc, out, saver) from None
+        saver.discard()
+    return ds
+
+
+def resume(out_dir: str | Path, *, progress: bool = False, plots: bool | None = None):
+    """Continue the unfinished run of an output folder from its checkpoint
+    (``out_dir/.checkpoint/``, left by a kill, Ctrl-C or a failed write) and write its outputs
+    there: the same results as an uninterrupted run. ``run(resume=out_dir)``."""
+    return run(resume=out_dir, progress=progress, plots=plots)
+
+
+def _add_stationary_status(ds, stationary) -> None:
+    if ds is not None and stationary is not None:
         ds.attrs["stationary_status"] = stationary.attrs["status"]
-        if stationary.attrs["status"] == "failed":
+        if stationary.attrs["status"] in ("failed", "interrupted") and (
+                "failure" in stationary.attrs):
             ds.attrs["stationary_failure"] = stationary.attrs["failure"]
+
+
+def _write(ds, out: Path, fields: list, stationary, plots: bool) -> None:
     extra = None
     if fields:
 
@@ -304,40 +525,93 @@ def run(
                 series.write(t, f["u"], velocity=f["velocity"], film_data=f["film"],
                              cell_data=stress_cell_data(f["stress"]))
 
-    write_results(ds, out_dir, plots=case.output.plots if plots is None else plots, extra=extra,
-                  stationary=stationary)
-    return ds
+    write_results(ds, out, plots=plots, extra=extra, stationary=stationary)
+
+
+def _output_error(exc: Exception, out: Path, saver: Checkpointer) -> OutputError:
+    """The error of outputs that could not be written, after saving the run's checkpoint."""
+    reason = os_reason(exc)
+    try:
+        kept = saver.save() is not None
+    except Exception:  # noqa: BLE001  (the disk is full for it too: an earlier one may be there)
+        kept = (saver.folder / "checkpoint.pkl").is_file()
+    if kept:
+        return OutputError(f"cannot write the results to {out}/ ({reason}); the run is kept in "
+                           f"{saver.folder}/: write them with: sealehl run --resume {out}")
+    return OutputError(f"cannot write the results to {out}/ ({reason}); no checkpoint could "
+                       "be kept either: the run is lost")
+
+
+def _save_interrupted(ds, stationary, out: Path, saver: Checkpointer, fields: list,
+                      plots: bool) -> None:
+    """After Ctrl-C: write the steps so far (marked interrupted) and raise RunInterrupted."""
+    kept = (saver.folder / "checkpoint.pkl").is_file()
+    if ds is None or ds.sizes.get("time", 0) == 0:
+        if not kept:
+            saver.discard()
+        raise RunInterrupted(_interrupt_message(None, ""), None, out)
+    ds.attrs["status"] = "interrupted"
+    _add_stationary_status(ds, stationary)
+    how = f"continue with: sealehl run --resume {out}" if kept else "no checkpoint to resume"
+    try:
+        _write(ds, out, fields, stationary, plots)
+    except Exception as exc:  # noqa: BLE001  (as in run: the checkpoint is kept)
+        reason = os_reason(exc)
+        raise RunInterrupted(_interrupt_message(
+            ds, f"the results could not be written to {out}/ ({reason}); {how}"), ds, out) from None
+    raise RunInterrupted(_interrupt_message(
+        ds, f"results so far written to {out}/ (marked interrupted); {how}"), ds, out)
 
 
 class _Background:
     """:func:`simulate` of a case in a child Python process (a context manager).
 
-    The case goes to the child as its TOML text (SI values), the results come back as a NetCDF
-    file in a temporary folder. If the child dies, :meth:`result` is an empty Dataset marked
-    failed with the child's last error line.
+    The case goes to the child as its TOML text (SI values) in ``folder`` (a sub-folder of the
+    run's checkpoint folder; a temporary folder when None); the child keeps its progress, its
+    log and its own checkpoints there and writes its results as ``results.nc`` (partial ones
+    after an interrupt as ``interrupted.nc``). A folder that already holds a checkpoint of the
+    child is resumed; one that holds its ``results.nc`` is not run again. If the child dies,
+    :meth:`result` is an empty Dataset marked failed with the child's last error line.
+
+    The child dies with its parent (Linux: the parent-death signal; elsewhere it checks its
+    parent every half second), so a killed run leaves no process behind.
     """
 
-    def __init__(self, case: Case):
+    def __init__(self, case: Case, folder: str | Path | None = None):
         self.case = case
+        self._folder = None if folder is None else Path(folder)
 
     def __enter__(self):
         import subprocess
         import sys
         import tempfile
 
-        self._tmp = tempfile.TemporaryDirectory(prefix="sealehl-")
-        folder = Path(self._tmp.name)
+        self._tmp = None
+        if self._folder is None:
+            self._tmp = tempfile.TemporaryDirectory(prefix="sealehl-")
+            self._folder = Path(self._tmp.name)
+        folder = self._folder
+        folder.mkdir(parents=True, exist_ok=True)
+        self._results = folder / "results.nc"
+        self._partial = folder / "interrupted.nc"
+        self._progress = folder / "progress.txt"
+        self._partial.unlink(missing_ok=True)
+        self._proc = None
+        self._log = None
+        if self._results.is_file():  # done before the run was stopped (resumed run)
+            return self
         # names not from a case file (case_from_dict, --set) are from the working directory:
-        # made absolute, as the child reads its case from this temporary folder
+        # made absolute, as the child reads its case from this folder
         (folder / "case.toml").write_text(case_to_toml(self.case, files_from=Path.cwd()))
         code = ("import sys; from sealehl.simulation import _simulate_to_file; "
                 "_simulate_to_file(*sys.argv[1:])")
-        self._log = open(folder / "stderr.txt", "w")  # closed in __exit__
-        self._progress = folder / "progress.txt"
+        self._log = open(folder / "stderr.txt", "a")  # closed in __exit__
         self._proc = subprocess.Popen(
-            [sys.executable, "-c", code, str(folder / "case.toml"), str(folder / "results.nc"),
-             str(self._progress)],
-            stdout=subprocess.DEVNULL, stderr=self._log)
+            [sys.executable, "-c", code, str(folder / "case.toml"), str(self._results),
+             str(self._progress), str(folder), str(os.getpid())],
+            stdout=subprocess.DEVNULL, stderr=self._log,
+            # Ctrl-C at the terminal reaches the parent only, which passes it on (interrupt)
+            start_new_session=os.name == "posix")
         return self
 
     def progress(self) -> tuple[float, float, int] | None:
@@ -352,29 +626,94 @@ class _Background:
         """Wait for the child (calling ``wait`` every 0.2 s meanwhile) and read its results."""
         import time
 
-        while self._proc.poll() is None:
+        while self._proc is not None and self._proc.poll() is None:
             if wait is not None:
                 wait()
             time.sleep(0.2)
-        err = (Path(self._tmp.name) / "stderr.txt").read_text()
-        path = Path(self._tmp.name) / "results.nc"
-        if self._proc.returncode == 0 and path.exists():
-            return xr.load_dataset(path, engine="h5netcdf")
+        if self._results.is_file() and (self._proc is None or self._proc.returncode == 0):
+            return xr.load_dataset(self._results, engine="h5netcdf")
+        err = (self._folder / "stderr.txt").read_text()
         lines = [line for line in err.strip().splitlines() if line.strip()]
         reason = lines[-1] if lines else f"exit code {self._proc.returncode}"
         return xr.Dataset(attrs={"status": "failed", "failure": f"child process: {reason}"})
 
+    def interrupt(self, timeout: float = 60.0) -> xr.Dataset | None:
+        """Pass Ctrl-C on to the child and return what it computed (None if nothing): its
+        results if it had finished, else its steps so far (status "interrupted")."""
+        import subprocess
+
+        if self._proc is not None and self._proc.poll() is None:
+            try:
+                if os.name == "posix":  # (elsewhere no SIGINT: it is stopped, its checkpoint kept)
+                    self._proc.send_signal(signal.SIGINT)
+                self._proc.wait(timeout if os.name == "posix" else 0)
+            except subprocess.TimeoutExpired:
+                pass
+        for path in (self._results, self._partial):
+            if path.is_file():
+                try:
+                    return xr.load_dataset(path, engine="h5netcdf")
+                except (OSError, ValueError):
+                    return None
+        return None
+
     def __exit__(self, *exc) -> None:
-        if self._proc.poll() is None:
+        if self._proc is not None and self._proc.poll() is None:
             self._proc.kill()
             self._proc.wait()
-        self._log.close()
-        self._tmp.cleanup()
+        if self._log is not None:
+            self._log.close()
+        if self._tmp is not None:
+            self._tmp.cleanup()
 
 
-def _simulate_to_file(case_path: str, nc_path: str, progress_path: str | None = None) -> None:
+def _die_with_parent(parent: int) -> None:
+    """Make this (child) process end when its parent does, however the parent ends."""
+    import sys
+
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+
+    def watch() -> None:  # (also where prctl is missing; and a parent gone before prctl)
+        import time
+
+        while True:
+            if os.getppid() != parent:
+                os._exit(1)
+            time.sleep(0.5)
+
+    if os.getppid() != parent:
+        os._exit(1)
+    threading.Thread(target=watch, name="sealehl-parent-watch", daemon=True).start()
+
+
+def _write_netcdf(ds: xr.Dataset, path: Path) -> None:
+    """``ds.to_netcdf`` into ``path`` by a rename: complete or absent."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _simulate_to_file(case_path: str, nc_path: str, progress_path: str | None = None,
+                      checkpoint: str | None = None, parent: str | None = None) -> None:
     """Child-process entry of :class:`_Background`: simulate a case file into NetCDF, writing
-    each accepted step's ``time dt iterations`` to ``progress_path`` (replaced each time)."""
+    each accepted step's ``time dt iterations`` to ``progress_path`` (replaced each time).
+    With ``checkpoint`` (a folder), checkpoints go there and a checkpoint found there is
+    resumed; after Ctrl-C the steps so far go to ``interrupted.nc`` beside ``nc_path`` (exit
+    code 130). With ``parent`` (its process id), the process ends when its parent does."""
+    import sys
+
+    if parent is not None:
+        _die_with_parent(int(parent))
     hooks = []
     if progress_path is not None:
         target = Path(progress_path)
@@ -385,7 +724,20 @@ def _simulate_to_file(case_path: str, nc_path: str, progress_path: str | None = 
             os.replace(scratch, target)
 
         hooks.append(report)
-    simulate(case_path, hooks=hooks).to_netcdf(nc_path, engine="h5netcdf")
+    from .checkpoint import FILE
+
+    again = checkpoint is not None and (Path(checkpoint) / FILE).is_file()
+    with _SIGINT:
+        try:
+            ds = simulate(None if again else case_path, hooks=hooks, checkpoint=checkpoint,
+                          resume=checkpoint if again else None)
+        except RunInterrupted as exc:
+            with _SIGINT.ignored():
+                if exc.dataset is not None:
+                    _write_netcdf(exc.dataset, Path(nc_path).with_name("interrupted.nc"))
+            sys.exit(130)
+        with _SIGINT.ignored():  # (done: a late Ctrl-C does not lose the results)
+            _write_netcdf(ds, Path(nc_path))
 
 
 def stationary_variant(case: Case) -> Case:

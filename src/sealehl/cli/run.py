@@ -14,20 +14,42 @@ from . import app
 @app.command("run")
 def run_command(
     case: Annotated[Path | None, typer.Argument(help="case file (TOML); default: bundled case")] = None,
-    out: Annotated[Path, typer.Option("-o", "--out", help="output folder")] = Path("out"),
+    out: Annotated[Path | None, typer.Option("-o", "--out", help="output folder [default: out]")] = None,
     set_: Annotated[
         list[str] | None,
         typer.Option("--set", help="override, e.g. --set lubricant.kinematic_viscosity='100 mm^2/s'"),
     ] = None,
     progress: Annotated[bool, typer.Option(help="show a progress bar")] = True,
     plots: Annotated[bool, typer.Option(help="write PNG plots")] = True,
+    resume: Annotated[Path | None, typer.Option(
+        "--resume", help="continue the unfinished (killed, interrupted, unwritten) run of this "
+        "output folder from its checkpoint, and write its outputs there")] = None,
 ) -> None:
     """Simulate a case and write results.nc, timeseries.csv and plots to the output folder."""
     from ..case import load_case
+    from ..errors import CaseError, OutputError, RunInterrupted
     from ..simulation import run
 
-    loaded = load_case(case, set_)  # invalid input stops here: nothing is written
-    ds = run(loaded, out, progress=progress, plots=plots)
+    try:
+        if resume is not None:
+            if case is not None or set_:
+                raise CaseError(f"--resume {str(resume)!r}: the case comes from the checkpoint; "
+                                "give no case file or --set with it")
+            if out is not None and Path(out).resolve() != Path(resume).resolve():
+                raise CaseError(f"--resume {str(resume)!r}: writes into that folder; -o {out} "
+                                "names another")
+            out = resume
+            ds = run(resume=resume, progress=progress, plots=plots)
+        else:
+            out = Path("out") if out is None else out
+            loaded = load_case(case, set_)  # invalid input stops here: nothing is written
+            ds = run(loaded, out, progress=progress, plots=plots)
+    except RunInterrupted as exc:  # Ctrl-C: what was computed is written, and the checkpoint
+        typer.echo(exc.message, err=True)
+        raise typer.Exit(130) from None
+    except OutputError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(1) from None
     if ds.attrs.get("status") == "failed":
         typer.echo(f"simulation failed: {ds.attrs['failure']}", err=True)
         typer.echo(f"results up to the failure written to {out}/ (marked failed)", err=True)

@@ -28,6 +28,18 @@ class SteppableModel(Protocol):
         """
 
 
+@dataclass(frozen=True)
+class StepperState:
+    """Where the stepper stands after an accepted step: resuming :func:`run_steps` from it
+    (``start=(state, stepper)``) takes exactly the steps an uninterrupted run takes."""
+
+    time: float
+    dt: float  # the next proposed step size
+    index: int
+    attempts: int = 0
+    stop: int = 0  # index of the next stop (landmark or output time)
+
+
 @dataclass
 class StepInfo:
     """One accepted step."""
@@ -38,6 +50,7 @@ class StepInfo:
     iterations: int
     state: Any
     is_output_time: bool
+    stepper: StepperState | None = None  # the stepper's position after this step
 
 
 @dataclass(frozen=True)
@@ -65,24 +78,30 @@ def run_steps(
     control: StepControl,
     landmarks: Iterable[float] = (),
     output_times: Iterable[float] = (),
+    start: tuple[Any, StepperState] | None = None,
 ) -> Iterator[StepInfo]:
     """Advance ``model`` from t = 0 to ``t_end``, yielding every accepted step.
 
     The initial state is yielded first (index 0, dt 0). ``landmarks`` (protocol kinks) and
     ``output_times`` are hit exactly. On a failure at ``dt_min`` a :class:`SimulationError`
     is raised; the steps yielded before it remain valid.
+
+    ``start = (state, stepper)`` resumes from an accepted step (a yielded step's ``state`` and
+    ``stepper``) without yielding it again: the model's ``step`` depends only on
+    ``(state, t_old, t_new)``, so the steps that follow are those of an uninterrupted run.
     """
     if not (np.isfinite(t_end) and t_end > 0.0):
         raise SimulationError(f"the end time must be finite and positive, got {t_end!r} s")
     outputs = {float(t) for t in output_times}
     stops = _merge_times(list(landmarks) + list(outputs), t_end)
-    state = model.initial_state()
-    t = 0.0
-    dt = control.dt_initial
-    index = 0
-    attempts = 0
-    yield StepInfo(0, 0.0, 0.0, 0, state, 0.0 in outputs)
-    k = 0
+    if start is None:
+        state = model.initial_state()
+        t, dt, index, attempts, k = 0.0, control.dt_initial, 0, 0, 0
+        yield StepInfo(0, 0.0, 0.0, 0, state, 0.0 in outputs, StepperState(t, dt, 0, 0, 0))
+    else:
+        state, at = start
+        t, dt, index, attempts, k = (float(at.time), float(at.dt), int(at.index),
+                                     int(at.attempts), int(at.stop))
     while t < t_end * (1 - 1e-14):
         while k < len(stops) and stops[k] <= t * (1 + 1e-14) + 1e-300:
             k += 1
@@ -121,8 +140,11 @@ def run_steps(
         t = t_new
         state = new_state
         index += 1
-        yield StepInfo(index, t, used, its, state, any(abs(t - o) <= 1e-12 * max(1, o) for o in outputs))
+        # the next proposal (before the yield, so that the step carries the whole position)
         if its <= control.easy_iterations:
             dt = min(max(dt, used) * control.grow, control.dt_max)
         else:
             dt = max(used, control.dt_min)
+        yield StepInfo(index, t, used, its, state,
+                       any(abs(t - o) <= 1e-12 * max(1, o) for o in outputs),
+                       StepperState(t, dt, index, attempts, k))
