@@ -82,3 +82,27 @@ def test_time_that_does_not_advance_in_floating_point_ends():
     with pytest.raises(SimulationError, match="stalls|smallest time step"):
         list(run_steps(model, 1e9 + 1.0, StepControl(1e9, 1e9, 1e-8), landmarks=[1e9]))
     assert model.attempts < 100
+
+
+def test_non_finite_outputs_end_the_run_as_failed(monkeypatch):
+    # a model whose outputs turn NaN (e.g. an inf input that slipped through) must not give a
+    # "completed" run with NaN friction: the step is kept and the run is marked failed
+    import numpy as np
+
+    import sealehl
+    from sealehl.film.slider import SliderFilm
+
+    original = SliderFilm.outputs
+
+    def nan_late(self, state, t):
+        out = dict(original(self, state, t))
+        if t > 0.5:
+            out["friction_force"] = float("nan")
+        return out
+
+    monkeypatch.setattr(SliderFilm, "outputs", nan_late)
+    ds = sealehl.simulate("journal_wedge", overrides=["geometry.nodes=41", "solver.dt_max=0.25",
+                                                      "solver.dt_initial=0.25"])
+    assert ds.attrs["status"] == "failed"
+    assert "non-finite results at t = 0.75 s: friction_force = nan" in ds.attrs["failure"]
+    assert np.isnan(ds["friction_force"].values[-1]) and ds["time"].values[-1] == 0.75

@@ -32,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from ._version import __version__
+from .errors import SimulationError
 from .provenance import provenance
 
 #: Units and descriptions of every recorded variable (SI).
@@ -160,6 +161,14 @@ class Recorder:
                 self.snapshots.append((info.time, prof))
             if frame:
                 self.frames.append((info.time, prof))
+
+    def check_finite(self) -> None:
+        """Raise :class:`~sealehl.errors.SimulationError` if the last recorded step has a
+        non-finite scalar output (the step stays recorded, so the run shows where it broke)."""
+        bad = [k for k, v in self.series.items() if v and not np.isfinite(v[-1])]
+        if bad:
+            shown = ", ".join(f"{k} = {self.series[k][-1]}" for k in bad[:3])
+            raise SimulationError(f"non-finite results at t = {self.times[-1]:.6g} s: {shown}")
 
     def dataset(self, attrs: dict | None = None) -> xr.Dataset:
         """The recorded results as an :class:`xarray.Dataset` with units in ``attrs``."""

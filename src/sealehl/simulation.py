@@ -364,6 +364,7 @@ def simulate(
                     with _SIGINT.held():
                         for consumer in data:
                             consumer(info)
+                        recorder.check_finite()  # a NaN or inf ends the run as failed
                         if saver is not None:
                             saver.advance(info.state, info.stepper)
                         for consumer in consumers:
