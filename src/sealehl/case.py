@@ -10,6 +10,8 @@ Only this module (and the CLI) knows about files; the physics receives plain SI 
 
 from __future__ import annotations
 
+import math
+import re
 import tomllib
 import warnings
 from importlib import resources
@@ -17,6 +19,7 @@ from itertools import pairwise
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 import tomli_w
 from pydantic import (
     AfterValidator,
@@ -61,6 +64,21 @@ def _non_negative(value: float) -> float:
     return value
 
 
+def _text(value: str) -> str:
+    """A title or file name: no NUL byte (C libraries and NetCDF stop there), valid Unicode."""
+    if "\x00" in value:
+        raise ValueError("must not contain a NUL character (\\x00)")
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise ValueError(f"is not valid Unicode text ({exc.reason} at position {exc.start})"
+                         ) from None
+    return value
+
+
+#: A title or an input file's name.
+Text = Annotated[str, AfterValidator(_text)]
+
 Length = Annotated[float, _si("length"), AfterValidator(_positive)]
 Time = Annotated[float, _si("time"), AfterValidator(_non_negative)]
 PositiveTime = Annotated[float, _si("time"), AfterValidator(_positive)]
@@ -78,12 +96,17 @@ Frequency = Annotated[float, _si("frequency"), AfterValidator(_positive)]
 class Section(BaseModel):
     """Base of every case section: strict, no unknown keys."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True,
+                              allow_inf_nan=False)
 
 
 # --------------------------------------------------------------------------------------------
 # Sections
 # --------------------------------------------------------------------------------------------
+
+
+#: Largest ratio of the gaps of a rigid pad (h_inlet / h_outlet, h_pocket / h_land).
+MAX_GAP_RATIO = 1e6
 
 
 class SliderGeometry(Section):
@@ -120,6 +143,13 @@ class SliderGeometry(Section):
         if missing:
             raise ValueError(
                 f"profile = {self.profile!r} needs {', '.join(need)}; missing {', '.join(missing)}"
+            )
+        gaps = {k: getattr(self, k) for k in need if k.startswith("h_")}
+        big, small = max(gaps, key=gaps.get), min(gaps, key=gaps.get)
+        if gaps[big] > MAX_GAP_RATIO * gaps[small]:
+            raise ValueError(
+                f"{big} / {small} = {gaps[big]:g} m / {gaps[small]:g} m: the gaps of a pad must "
+                f"lie within a factor {MAX_GAP_RATIO:g} of each other"
             )
         if self.profile == "pocket" and not (
             0.0 < self.pocket_start < self.pocket_end < self.length
@@ -239,12 +269,13 @@ class Motion(Section):
     dwell_time: Time | None = Field(None, description="stroke: rest at each reversal (0)")
     direction: Literal["positive", "negative"] | None = Field(
         None, description="stroke: the first stroke moves the rod toward +x or -x")
-    file: str | None = Field(None, description="csv: path of a time, velocity table")
+    file: Text | None = Field(None, description="csv: path of a time, velocity table")
 
     @model_validator(mode="before")
     @classmethod
     def _kind_keys(cls, data: Any) -> Any:
-        if not isinstance(data, dict) or data.get("kind", "points") not in MOTION_KEYS:
+        if not isinstance(data, dict) or not isinstance(data.get("kind", "points"), str) or (
+                data.get("kind", "points") not in MOTION_KEYS):
             return data  # a wrong kind is reported by the Literal check
         kind = data.get("kind", "points")
         keys = MOTION_KEYS[kind]
@@ -298,6 +329,11 @@ class Output(Section):
         False, description="also run the paper's stationary variant (v_rel = v_rod, no dh/dt) "
         "and store it as the group 'stationary' of results.nc, dashed in the figures",
     )
+    checkpoint_interval: Time = Field(
+        30.0, description="wall-clock time between checkpoints of the run in the output "
+        "folder's .checkpoint/ (for sealehl run --resume); 0: none but at an interrupt or a "
+        "failed write",
+    )
 
 
 class Solver(Section):
@@ -324,6 +360,10 @@ class Solver(Section):
                 f"{self.dt_max} (s)"
             )
         return self
+
+
+#: Smallest bulk / shear modulus ratio K / G of [material] (K / G = 0.001: Poisson ratio -0.9985).
+MIN_BULK_RATIO = 1e-3
 
 
 class Material(Section):
@@ -372,6 +412,13 @@ class Material(Section):
             raise ValueError(
                 f"the small-strain shear modulus 2 (C10 + C01) = {shear} Pa must be positive"
             )
+        bulk = 2.0 / self.D1
+        if not bulk >= MIN_BULK_RATIO * shear:
+            raise ValueError(
+                f"D1 = {self.D1:g} 1/Pa gives a bulk modulus K = 2 / D1 = {bulk:.3g} Pa below "
+                f"{MIN_BULK_RATIO:g} x the shear modulus 2 (C10 + C01) = {shear:.3g} Pa (Poisson "
+                "ratio near -1); rubber has K >> G, e.g. D1 = \"0.0257 1/MPa\""
+            )
         if isinstance(self.prony, list):
             g = [p[0] for p in self.prony]
             if not self.prony or any(not 0.0 <= x < 1.0 for x in g) or not sum(g) < 1.0:
@@ -380,6 +427,11 @@ class Material(Section):
                     "0 <= g < 1, sum of g < 1 and tau > 0, e.g. [[0.3, \"0.1 s\"], [0.2, \"10 s\"]]"
                 )
         return self
+
+
+#: Allowed q1 / q0 of a self-affine rod spectrum, and its largest rms height [m].
+Q_RATIO = (1.1, 1e12)
+MAX_RMS_HEIGHT = 1e-3
 
 
 class Rod(Section):
@@ -403,12 +455,12 @@ class Rod(Section):
     q0: Annotated[float, _si("wavenumber"), AfterValidator(_positive)] | None = None
     q_roll_off: Annotated[float, _si("wavenumber"), AfterValidator(_positive)] | None = None
     q1: Annotated[float, _si("wavenumber"), AfterValidator(_positive)] | None = None
-    psd_file: str | None = Field(None, description="CSV with columns q, C (SI)")
+    psd_file: Text | None = Field(None, description="CSV with columns q, C (SI)")
     psd_convention: Literal["persson", "surface-topography"] = Field(
         "persson",
         description="convention of psd_file: surface-topography values are (2 pi)^2 x Persson's",
     )
-    profile_file: str | None = Field(None, description="line scan or topography file")
+    profile_file: Text | None = Field(None, description="line scan or topography file")
 
     @model_validator(mode="before")
     @classmethod
@@ -439,6 +491,26 @@ class Rod(Section):
                 raise ValueError(
                     f"needs q0 <= q_roll_off < q1, got q0 = {self.q0}, q_roll_off = {qr}, "
                     f"q1 = {self.q1} (1/m)"
+                )
+            lo, hi = Q_RATIO
+            if not lo <= self.q1 / self.q0 <= hi:
+                raise ValueError(
+                    f"q1 / q0 = {self.q1:g} / {self.q0:g} = {self.q1 / self.q0:.3g}: must lie "
+                    f"between {lo:g} and {hi:g} (the spectrum spans at most 12 decades)"
+                )
+            if self.rms_height is not None and self.rms_height > MAX_RMS_HEIGHT:
+                raise ValueError(f"rms_height = {self.rms_height:g} m: a rod's rms roughness is "
+                                 f"at most {MAX_RMS_HEIGHT:g} m (1 mm), e.g. \"0.25 um\"")
+            from .contact import psd as _psd
+
+            spectrum = _psd.self_affine(self.hurst, self.q0, qr, self.q1,
+                                        rms_height=self.rms_height, C0=self.C0)
+            if not np.all(np.isfinite(spectrum.C) & (spectrum.C > 0.0)):
+                key = "C0" if self.C0 is not None else "rms_height"
+                raise ValueError(
+                    f"{key} = {getattr(self, key):g} with hurst = {self.hurst}, q0 = {self.q0:g}, "
+                    f"q_roll_off = {qr:g}, q1 = {self.q1:g} (1/m) gives PSD values C that are "
+                    "not finite and positive: change rms_height (or C0) or the wavenumbers"
                 )
         elif given:
             raise ValueError(
@@ -564,6 +636,23 @@ class ORingGeometry(_SealGeometry):
     def _check_oring(self) -> ORingGeometry:
         if self.contact_layers % 2:
             raise ValueError(f"contact_layers = {self.contact_layers} must be even")
+        if not self.held_angle < math.pi:
+            raise ValueError(f"held_angle = {self.held_angle!r} rad must be in (0, pi) (radians; "
+                             "90 degrees = pi/2, or write \"90 deg\")")
+        c = 0.25 * self.diameter if self.contact_half_width is None else self.contact_half_width
+        if self.contact_half_width is None or c < self.diameter / 2:
+            if self.contact_element_size > c:
+                raise ValueError(
+                    f"contact_element_size ({self.contact_element_size} m) must not exceed the "
+                    f"film zone's half-width contact_half_width ({c} m; default diameter / 4)"
+                )
+            depth = self.contact_layers * self.contact_element_size
+            if depth > 0.5 * min(c, self.diameter / 2):
+                raise ValueError(
+                    f"contact_layers x contact_element_size = {depth:.3g} m is too deep for the "
+                    f"film zone: at most half of min(contact_half_width, diameter / 2) = "
+                    f"{0.5 * min(c, self.diameter / 2):.3g} m"
+                )
         if self.contact_half_width is not None and not self.contact_half_width < self.diameter / 2:
             raise ValueError(
                 f"contact_half_width ({self.contact_half_width} m) must be smaller than the "
@@ -579,6 +668,15 @@ class RectangleGeometry(_SealGeometry):
     length: Length = Field(description="extent along x (the sliding direction)")
     height: Length = Field(description="extent along y (away from the rod)")
     contact_element_size: Length = Field(description="node spacing along the bottom edge")
+
+    @model_validator(mode="after")
+    def _check_rectangle(self) -> RectangleGeometry:
+        if self.contact_element_size > min(self.length, self.height):
+            raise ValueError(
+                f"contact_element_size ({self.contact_element_size} m) exceeds the block "
+                f"(length {self.length} m, height {self.height} m)"
+            )
+        return self
 
 
 class LipGeometry(_SealGeometry):
@@ -596,6 +694,12 @@ class LipGeometry(_SealGeometry):
     def _check_points(self) -> LipGeometry:
         if len(self.points) < 3:
             raise ValueError(f"points needs at least 3 vertices, got {len(self.points)}")
+        k = len(self.points)
+        for name in ("film_segment", "held_segment"):
+            i, j = getattr(self, name)
+            if not (0 <= i < k and 0 <= j < k) or i == j:
+                raise ValueError(f"{name} = {(i, j)!r}: needs two different point indices in "
+                                 f"0..{k - 1}")
         return self
 
 
@@ -603,8 +707,9 @@ class MeshFileGeometry(_SealGeometry):
     """A user's gmsh .msh file (read_msh): quads, physical curve groups held/film/flank_*."""
 
     kind: Literal["mesh"] = "mesh"
-    file: str = Field(description='path of the .msh file, e.g. "my_seal.msh"')
-    scale: float = Field(1.0, gt=0.0, description="factor from the file's units to m (1e-3: mm)")
+    file: Text = Field(description='path of the .msh file, e.g. "my_seal.msh"')
+    scale: float = Field(1.0, ge=1e-12, le=1e3,
+                         description="factor from the file's units to m (1e-3: mm)")
 
 
 GEOMETRY_KINDS = {
@@ -624,12 +729,34 @@ def _geometry_tag(value: Any) -> str:
 def _check_geometry_kind(value: Any) -> Any:
     if isinstance(value, dict):
         kind = value.get("kind", "slider")
-        if kind not in GEOMETRY_KINDS:
+        if not isinstance(kind, str) or kind not in GEOMETRY_KINDS:
             raise ValueError(
                 f"kind = {kind!r}: not allowed; allowed: {', '.join(map(repr, GEOMETRY_KINDS))}."
                 f"{close_match_hint(str(kind), GEOMETRY_KINDS)}"
             )
     return value
+
+
+#: Arguments of the mesh functions (sealehl.geometry) named otherwise in ``[geometry]``.
+_MESH_ARGUMENTS = {"rectangle_mesh": {"width": "length", "y0": "rod_radius"},
+                   "oring_mesh": {"center_height": "diameter"}}
+
+
+def geometry_error(exc: CaseError, kind: str) -> CaseError:
+    """A CaseError of a mesh function (``"oring_mesh: diameter = ..."``) as one naming the case
+    field (``"geometry.diameter = ..."``, or ``"geometry: ..."``); other errors unchanged."""
+    text = str(exc)
+    function = text.split(":", 1)[0]
+    if function not in ("oring_mesh", "rectangle_mesh", "lip_mesh"):
+        return exc
+    rest = text[len(function) + 2:]
+    word = re.match(r"\w+", rest)
+    if word is not None:
+        name = _MESH_ARGUMENTS.get(function, {}).get(word.group(), word.group())
+        model = GEOMETRY_KINDS.get(kind)
+        if model is not None and name in model.model_fields:
+            return CaseError(f"geometry.{name}{rest[word.end():]}")
+    return CaseError(f"geometry: {rest}")
 
 
 #: ``[geometry]``: chosen by ``kind`` (default "slider").
@@ -712,7 +839,7 @@ class Dynamics(Section):
 class Case(Section):
     """A whole sealehl case."""
 
-    title: str = "sealehl case"
+    title: Annotated[Text, Field(max_length=1000)] = "sealehl case"
     geometry: Geometry
     lubricant: Lubricant
     film: Film = Film()
@@ -760,6 +887,9 @@ def default_case_path() -> Path:
 def resolve_input_file(name: str, base_dir: str | Path | None, field: str) -> Path:
     """The file a case names in ``field`` (relative names from ``base_dir``, else the working
     directory), or a CaseError naming the field when there is no such file."""
+    from .tables import check_file_name
+
+    check_file_name(name, field)
     p = Path(name)
     if not p.is_absolute() and base_dir is not None:
         p = Path(base_dir) / p
@@ -857,24 +987,26 @@ def _format_errors(exc: ValidationError, source: str) -> str:
             msg = err["msg"].removeprefix("Value error, ")
             value = err.get("input")
             shown = "" if isinstance(value, dict) else f" = {value!r}"
+            shown = shown if len(shown) <= 63 else shown[:60] + "..."
             lines.append(f"{path or 'case'}{shown}: {msg}")
     return f"invalid case ({source}):\n  " + "\n  ".join(lines)
 
 
 def case_from_dict(data: dict, source: str = "<dict>") -> Case:
-    """Validate a case dictionary (as read from TOML) and return the :class:`Case`.
-
-    A bare number of 1 or more for a length (metres: ``diameter = 5`` is 5 m) gets a
-    :class:`~sealehl.errors.BareNumberWarning`: it is most likely meant in mm."""
+    """Validate a case dictionary (as read from TOML) and return the :class:`Case`."""
     try:
-        case = Case.model_validate(data)
+        return Case.model_validate(data)
     except ValidationError as exc:
         raise CaseError(_format_errors(exc, source)) from None
+
+
+def warn_bare_lengths(data: dict) -> None:
+    """A :class:`~sealehl.errors.BareNumberWarning` for each bare number of 1 or more given
+    for a length (metres: ``diameter = 5`` is 5 m, most likely meant in mm)."""
     for field, value in _bare_lengths(data):
         warnings.warn(BareNumberWarning(
             f"{field} = {value!r} is {value!r} m: a bare number is in SI units; write "
-            f"\"{value!r} mm\" for millimetres"), stacklevel=2)
-    return case
+            f"\"{value!r} mm\" for millimetres"), stacklevel=3)
 
 
 #: Bare numbers for lengths from this size up [m] are flagged (a seal's lengths are mm).
@@ -933,16 +1065,19 @@ def load_case(
     path = default_case_path() if path is None else Path(path)
     if not path.exists() and path.suffix == "" and bundled_case_path(f"{path}.toml").exists():
         path = bundled_case_path(f"{path}.toml")  # a bundled case by name, e.g. "test_rig"
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CaseError(f"case file {str(path)!r}: cannot be read ({exc.strerror})") from None
+    from .tables import read_text
+
+    text = read_text(path, "case file")  # UTF-8 only; a NUL, binary or UTF-16: CaseError
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"case file {str(path)!r}: not valid TOML ({exc})") from None
     resolve_file_fields(data, path.parent)
-    return case_from_dict(apply_overrides(data, overrides), source=str(path))
+    data = apply_overrides(data, overrides)
+    case = case_from_dict(data, source=str(path))
+    if not text.startswith(SI_HEADER):  # a stored case (case_to_toml) is SI on purpose
+        warn_bare_lengths(data)
+    return case
 
 
 #: Case fields that name input files: a relative name in a case file is taken from the case
@@ -957,7 +1092,7 @@ def resolve_file_fields(data: dict, folder: Path) -> None:
         table = data.get(section)
         if isinstance(table, dict) and isinstance(table.get(key), str):
             name = Path(table[key])
-            if not name.is_absolute():
+            if not name.is_absolute() and "\x00" not in table[key]:  # NUL: refused on reading
                 table[key] = str((folder / name).resolve())
 
 
@@ -967,4 +1102,9 @@ def case_to_toml(case: Case, files_from: Path | None = None) -> str:
     data = case.model_dump(mode="json", exclude_none=True)
     if files_from is not None:
         resolve_file_fields(data, files_from)
-    return tomli_w.dumps(data)
+    return SI_HEADER + tomli_w.dumps(data)
+
+
+#: First line of a case written by :func:`case_to_toml`: its bare numbers are SI on purpose
+#: (no :class:`~sealehl.errors.BareNumberWarning` when it is read back).
+SI_HEADER = "# sealehl case: every value in SI units\n"

@@ -6,6 +6,8 @@ bare numbers mean SI. Inside sealehl every quantity is a plain float in SI units
 
 from __future__ import annotations
 
+import math
+import re
 from functools import lru_cache
 
 import pint
@@ -57,6 +59,64 @@ EXAMPLES: dict[str, str] = {
 }
 
 
+#: Allowed magnitudes |x| (SI) of a nonzero value of each dimension: far beyond any seal, and
+#: small enough that products and powers of them stay finite (1e300 overflows later).
+RANGES: dict[str, tuple[float, float]] = {
+    "length": (1e-12, 1e3), "time": (1e-15, 1e12), "velocity": (1e-12, 1e3),
+    "acceleration": (1e-12, 1e9), "pressure": (1e-9, 1e12), "force": (1e-12, 1e9),
+    "dynamic_viscosity": (1e-9, 1e9), "kinematic_viscosity": (1e-12, 1e6),
+    "density": (1e-3, 1e5), "inverse_pressure": (1e-15, 1e6), "frequency": (1e-9, 1e9),
+    "wavenumber": (1e-3, 1e12), "psd_2d": (1e-60, 1.0), "pressure_per_length": (1e-3, 1e20),
+    "temperature": (1e-3, 1e5), "dimensionless": (0.0, 1e12),
+}
+
+#: Longest quantity string read, and the largest exponent written with ``**`` or ``^``
+#: (pint computes ``10**10**10`` exactly, which never ends).
+MAX_TEXT = 200
+MAX_EXPONENT = 12
+_POWER = re.compile(r"\*\*|\^")
+_EXPONENT = re.compile(r"\s*[-+]?\s*(\d+(?:\.\d*)?|\.\d+)(?!\s*(?:\*\*|\^|[\d.eE(]))")
+
+
+def _check_text(value: str) -> str | None:
+    """Why pint must not evaluate ``value`` (too long, a power that is not a small number), or
+    None."""
+    if len(value) > MAX_TEXT:
+        return f"longer than {MAX_TEXT} characters"
+    if "\x00" in value:
+        return "contains a NUL character"
+    for m in _POWER.finditer(value):
+        e = _EXPONENT.match(value, m.end())
+        if (e is None or float(e.group(1)) > MAX_EXPONENT
+                or value[:m.start()].rstrip().endswith(")")):
+            return (f"an exponent after {m.group()!r} must be a plain number of at most "
+                    f"{MAX_EXPONENT} (e.g. \"mm^2/s\")")
+    return None
+
+
+def _where(field: str, value: object) -> str:
+    shown = repr(value)
+    shown = shown if len(shown) <= 60 else shown[:57] + "..."
+    return f"{field} = {shown}: " if field else ""
+
+
+def check_range(x: float, dimension: str, field: str = "", value: object = None) -> float:
+    """``x`` (SI), or CaseError unless it is finite and 0 or within :data:`RANGES`."""
+    what = "number" if dimension == "dimensionless" else dimension.replace("_", " ")
+    shown = x if value is None else value
+    if not math.isfinite(x):
+        raise CaseError(f"{_where(field, shown)}must be a finite {what}, e.g. "
+                        f"{EXAMPLES[dimension]}")
+    lo, hi = RANGES[dimension]
+    if x != 0.0 and not lo <= abs(x) <= hi:
+        unit = SI_UNITS[dimension]
+        raise CaseError(
+            f"{_where(field, shown)}out of range ({x:g} {unit}): allowed are 0 and magnitudes "
+            f"from {lo:g} to {hi:g} {unit} ({what}), e.g. {EXAMPLES[dimension]}"
+        )
+    return x
+
+
 def to_si(value: object, dimension: str, field: str = "value") -> float:
     """Convert ``value`` (a number in SI, or a string with units) to an SI float.
 
@@ -72,30 +132,46 @@ def to_si(value: object, dimension: str, field: str = "value") -> float:
     Raises
     ------
     CaseError
-        If the string does not parse or has the wrong dimension.
+        If the string does not parse, has the wrong dimension, or the value is not finite or
+        outside :data:`RANGES` of its dimension.
     """
+    return check_range(_to_si(value, dimension, field), dimension, field, value)
+
+
+def _to_si(value: object, dimension: str, field: str) -> float:
     if isinstance(value, bool):
         raise CaseError(f"{field}: expected a {dimension} such as {EXAMPLES[dimension]}, got {value!r}")
     if isinstance(value, (int, float)):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:
+            return math.inf  # an int beyond the float range: reported as not finite
     if not isinstance(value, str):
         raise CaseError(
             f"{field}: expected a number (SI, {SI_UNITS[dimension]}) or a string with units such as "
             f"{EXAMPLES[dimension]}, got {value!r}"
         )
+    why = _check_text(value)
+    if why is not None:
+        raise CaseError(f"{field}: cannot read {value[:60]!r} as a quantity ({why}); write e.g. "
+                        f"{EXAMPLES[dimension]}")
     ureg = registry()
     try:
         q = ureg.Quantity(value.strip())
+        if not isinstance(q, pint.Quantity):
+            return float(q)
+        target = DIMENSIONS[dimension]
+        same = q.dimensionality == ureg.get_dimensionality(target)
+        magnitude = float(q.to_base_units().magnitude) if same else None
+    except OverflowError:
+        return math.inf
     except Exception as exc:  # noqa: BLE001 - pint raises many types for unparsable strings
         raise CaseError(
             f"{field}: cannot read {value!r} as a quantity ({exc}); write e.g. {EXAMPLES[dimension]}"
         ) from None
-    if not isinstance(q, pint.Quantity):
-        return float(q)
-    target = DIMENSIONS[dimension]
-    if q.dimensionality != ureg.get_dimensionality(target):
+    if not same:
         raise CaseError(
             f"{field}: {value!r} is not a {dimension.replace('_', ' ')} "
             f"(it has dimension {q.dimensionality}); write e.g. {EXAMPLES[dimension]}"
         )
-    return float(q.to_base_units().magnitude)
+    return magnitude

@@ -7,6 +7,7 @@ Exit codes: 0 success, 1 the simulation failed (results kept and marked), 2 inva
 
 from __future__ import annotations
 
+import os
 import sys
 
 import typer
@@ -18,6 +19,51 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+#: Set by the global ``--debug`` option (or SEALEHL_DEBUG=1): an unexpected error shows its
+#: traceback instead of the one-line "internal error" message.
+_DEBUG = {"on": False}
+
+
+@app.callback()
+def _options(
+    debug: bool = typer.Option(
+        False, "--debug", envvar="SEALEHL_DEBUG",
+        help="Show the full traceback of an unexpected (internal) error.",
+    ),
+) -> None:
+    """Transient EHL simulation of translational hydraulic seals."""
+    _DEBUG["on"] = debug
+
+
+def _debug() -> bool:
+    return _DEBUG["on"] or os.environ.get("SEALEHL_DEBUG", "").strip().lower() in (
+        "1", "true", "yes", "on")
+
+
+def _case_of(argv: list[str]) -> str:
+    """The case (or input file) a command line names, for the internal-error message."""
+    words = [a for a in argv if not a.startswith("-")]
+    commands = {"run", "validate", "contact", "material", "fit", "fit-prony"}
+    rest = [a for a in words if a not in commands]
+    if words and words[0] == "validate":
+        return "the verification cases"
+    if rest:
+        return rest[0]
+    return "the bundled default case" if words[:1] == ["run"] else "none"
+
+
+def _internal_error(exc: BaseException) -> None:
+    """The last resort: one line naming the error and the case, exit code 1."""
+    message = " / ".join(str(exc).split("\n")).strip()
+    if len(message) > 300:
+        message = message[:297] + "..."
+    typer.echo(
+        f"internal error: {type(exc).__name__}: {message} (case: {_case_of(sys.argv[1:])}); "
+        "please report it with the case file; "
+        "rerun with --debug (sealehl --debug ...) for the traceback", err=True)
+    sys.exit(1)
+
 
 # Command modules register themselves on `app` when imported.
 from . import contact as _contact  # noqa: F401  (sealehl contact)
@@ -48,4 +94,6 @@ def main() -> None:
         if hasattr(exc, "show") and hasattr(exc, "exit_code"):
             exc.show()
             sys.exit(2)
-        raise
+        if _debug():
+            raise
+        _internal_error(exc)

@@ -52,6 +52,13 @@ def gmsh_session(name: str = "sealehl") -> Iterator[object]:
             gmsh.option.setNumber("General.Verbosity", 1)
             gmsh.model.add(name)
             yield gmsh
+        except Exception as exc:
+            if type(exc) is not Exception:  # gmsh raises a bare Exception (e.g. "Zero radius")
+                raise
+            raise CaseError(
+                f"{name}_mesh: gmsh could not build this geometry ({exc}); check the dimensions "
+                "and sizes (contact_element_size, element_size)"
+            ) from None
         finally:
             if own:
                 gmsh.finalize()
