@@ -2,7 +2,8 @@
 
 Each command module registers its commands on :data:`app`; physics is imported inside the
 command functions, so ``sealehl --help`` stays fast and importing this package does no work.
-Exit codes: 0 success, 1 the simulation failed (results kept and marked), 2 invalid input.
+Exit codes: 0 success, 1 the simulation failed (results kept and marked), 2 invalid input,
+130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -73,8 +74,19 @@ from . import run as _run  # noqa: F401  (sealehl run, sealehl validate)
 
 def main() -> None:
     """Console entry point: maps sealehl errors to exit codes without tracebacks."""
-    from ..errors import CaseError, SimulationError
+    import warnings
 
+    from ..errors import BareNumberWarning, CaseError, SimulationError
+
+    default_show = warnings.showwarning
+
+    def show(message, category, *args, **kwargs):  # sealehl's own warnings as one line
+        if issubclass(category, BareNumberWarning):
+            typer.echo(f"warning: {message}", err=True)
+        else:
+            default_show(message, category, *args, **kwargs)
+
+    warnings.showwarning = show
     try:
         code = app(standalone_mode=False)  # click returns the exit code of typer.Exit here
         if isinstance(code, int) and code != 0:
@@ -87,8 +99,8 @@ def main() -> None:
         sys.exit(1)
     except typer.Exit as exc:
         sys.exit(exc.exit_code)
-    except typer.Abort:
-        typer.echo("aborted", err=True)
+    except (typer.Abort, KeyboardInterrupt):  # a run's Ctrl-C is handled (and saved) in run
+        typer.echo("interrupted", err=True)
         sys.exit(130)
     except Exception as exc:  # usage errors of typer's click (vendored or not): duck-typed
         if hasattr(exc, "show") and hasattr(exc, "exit_code"):
