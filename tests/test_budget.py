@@ -68,7 +68,7 @@ def test_cli_refuses_a_huge_case_with_exit_2(tmp_path):
         [sys.executable, "-c", "from sealehl.cli import main; main()", "run", "-o",
          str(tmp_path / "o"), "--no-progress", "--set", "geometry.diameter=5",
          "--set", 'geometry.contact_half_width="1 m"'],
-        capture_output=True, text=True, timeout=120)
+        capture_output=True, text=True, timeout=120, check=False)
     assert proc.returncode == 2, proc.stderr
     assert "geometry.diameter" in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "o" / "results.nc").exists()
@@ -76,9 +76,9 @@ def test_cli_refuses_a_huge_case_with_exit_2(tmp_path):
 
 def test_stroke_cycles_are_bounded():
     with pytest.raises(CaseError, match="motion.cycles"):
-        sealehl.load_case("test_rig", [
+        sealehl.load_case("test_rig", [(
             'motion={kind="stroke", stroke="2 mm", speed="10 mm/s", ramp_time="0.05 s", '
-            "cycles=1e9}"])
+            "cycles=1e9}")])
 
 
 def test_bare_lengths_in_millimetre_range_warn_and_si_strings_do_not(recwarn):

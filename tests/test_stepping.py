@@ -32,7 +32,7 @@ def run(model, t_end, control, landmarks=()):
     steps = []
     with pytest.raises(SimulationError, match="smallest time step") as info:
         for step in run_steps(model, t_end, control, landmarks):
-            steps.append(step)
+            steps.append(step)  # noqa: PERF402  (kept up to the error)
     return steps, info
 
 
@@ -65,7 +65,7 @@ def test_step_limit_ends_the_run():
     steps = []
     with pytest.raises(SimulationError, match="solver.max_steps = 50"):
         for step in run_steps(model, 1.0, StepControl(1e-3, 1e-3, 1e-4, max_steps=50)):
-            steps.append(step)
+            steps.append(step)  # noqa: PERF402  (kept up to the error)
     assert len(steps) == 51  # the initial state and 50 steps
 
 
