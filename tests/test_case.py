@@ -111,3 +111,17 @@ def test_friction_inputs_are_checked_by_name():
     with pytest.raises(CaseError, match="not both"):
         load_case("test_rig", ['friction.elastic_slip="1 um"',
                                'friction.tangential_stiffness="1e12 Pa/m"'])
+
+
+@pytest.mark.parametrize("gap", ["1 mm", "1 km"])
+def test_a_pad_gap_beyond_the_thin_film_limit_is_refused(gap):
+    # the Reynolds equation drops (h/L)^2 terms: a 1 km gap over a 5 mm pad stepped for hours
+    with pytest.raises(CaseError, match=r"geometry: h_inlet = .* more than 0.1 x the pad length"):
+        case_from_dict(_wedge(geometry={"h_inlet": gap, "h_outlet": gap}))
+    case_from_dict(_wedge(geometry={"h_inlet": "0.5 mm", "h_outlet": "0.5 mm"}))  # h/L = 0.1
+
+
+def test_the_title_can_be_set_from_the_command_line():
+    assert load_case("journal_wedge", ['title="pad B"']).title == "pad B"
+    with pytest.raises(CaseError, match="the key must be section.key"):
+        load_case("journal_wedge", ["density=3"])

@@ -707,3 +707,27 @@ def test_contact_needs_no_geometry_or_lubricant(tmp_path):
     f.write_text(tomli_w.dumps({"rod": {"roughness": "ground-steel"}, "contat": {}}))
     code, _, err = _run_cli(["contact", str(f), "-o", str(tmp_path / "out2")])
     assert code == 2 and "'contat'" in err and "Did you mean 'contact'" in err
+
+
+def test_digit_separators_are_not_numbers(tmp_path):
+    # Python's float() reads "1_0" as 10: in a table it is a typo, not ten
+    with pytest.raises(CaseError, match=r"motion.file: v.csv line 3: not numbers: '1_0, 0.1'"):
+        _read_motion(tmp_path, b"t, v\n0, 0\n1_0, 0.1\n")
+
+
+def test_a_fifo_or_device_is_not_a_regular_file(tmp_path):
+    import os
+
+    os.mkfifo(tmp_path / "v.csv")  # reading it would block
+    with pytest.raises(CaseError, match=r"motion.file = .*v.csv': not a regular file"):
+        _read_motion_file_only(tmp_path)
+    (tmp_path / "v.csv").unlink()
+    (tmp_path / "v.csv").symlink_to("/dev/zero")  # (the case names the link's target)
+    with pytest.raises(CaseError, match=r"motion.file = '/dev/zero': not a regular file"):
+        _read_motion_file_only(tmp_path)
+
+
+def _read_motion_file_only(tmp_path: Path):
+    from sealehl.motion_from_case import motion_for_case
+
+    return motion_for_case(load_case(_motion_case(tmp_path)).motion)

@@ -107,6 +107,9 @@ class Section(BaseModel):
 
 #: Largest ratio of the gaps of a rigid pad (h_inlet / h_outlet, h_pocket / h_land).
 MAX_GAP_RATIO = 1e6
+#: Largest gap of a rigid pad over its length: the Reynolds equation drops terms of order
+#: (h / L)^2, 1 % at 0.1 (a 1 km gap over 5 mm ran for hours at ever smaller steps).
+MAX_GAP_TO_LENGTH = 0.1
 
 
 class SliderGeometry(Section):
@@ -150,6 +153,12 @@ class SliderGeometry(Section):
             raise ValueError(
                 f"{big} / {small} = {gaps[big]:g} m / {gaps[small]:g} m: the gaps of a pad must "
                 f"lie within a factor {MAX_GAP_RATIO:g} of each other"
+            )
+        if gaps[big] > MAX_GAP_TO_LENGTH * self.length:
+            raise ValueError(
+                f"{big} = {gaps[big]:g} m is more than {MAX_GAP_TO_LENGTH:g} x the pad length "
+                f"{self.length:g} m: the Reynolds equation is the thin-film limit (gap << "
+                "length); check the units, e.g. h_inlet = \"50 um\""
             )
         if self.profile == "pocket" and not (
             0.0 < self.pocket_start < self.pocket_end < self.length
@@ -894,7 +903,8 @@ def resolve_input_file(name: str, base_dir: str | Path | None, field: str) -> Pa
     if not p.is_absolute() and base_dir is not None:
         p = Path(base_dir) / p
     if not p.is_file():
-        raise CaseError(f"{field} = {name!r}: no such file ({p})")
+        what = "not a regular file" if p.exists() else "no such file"  # a folder, FIFO, device
+        raise CaseError(f"{field} = {name!r}: {what} ({p})")
     return p
 
 
@@ -908,7 +918,8 @@ def parse_override(text: str) -> tuple[list[str], Any]:
 
     The value is read as a TOML value when it is one (``true``, ``3``, ``"5 mm"``,
     ``[[0, 0], [1, 0.1]]``) and otherwise taken as a plain string (``100 mm^2/s``).
-    ``section={...}`` (a TOML inline table) replaces the whole section, e.g.
+    ``title="..."`` sets the case's title. ``section={...}`` (a TOML inline table) replaces the
+    whole section, e.g.
     ``rod={roughness="smooth"}`` or ``motion={kind="sine", amplitude="5 mm/s", ...}``: the way to
     switch a section to another kind whose keys differ.
     """
@@ -921,9 +932,10 @@ def parse_override(text: str) -> tuple[list[str], Any]:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw
-    if not all(path) or (len(path) < 2 and not isinstance(value, dict)):
+    if not all(path) or (len(path) < 2 and not isinstance(value, dict)
+                         and path != ["title"]):
         raise CaseError(f"--set {text!r}: the key must be section.key, e.g. film.transient=false "
-                        "(or section={...} to replace a whole section)")
+                        "(or section={...} to replace a whole section, or title=\"...\")")
     return path, value
 
 

@@ -300,9 +300,12 @@ class SealModel:
             Z0 = self.unknowns(state, ubar=0.0)
             try:
                 Z, aux, _its = self._newton(fun, Z0, scale)
-            except ConvergenceError:
+            except ConvergenceError as exc:
                 if len(levels) > 40 or force - done < 1e-9:
-                    raise
+                    load = ("holder force" if self.squeeze is None else "squeeze")
+                    raise ConvergenceError(
+                        f"mounting failed at {100 * force:.3g} % of the {load} (the last level "
+                        f"reached: {100 * done:.3g} %): {exc}") from None
                 levels.insert(0, 0.5 * (done + force) if done > 0 else 0.1 * force)
                 continue
             levels.pop(0)
@@ -325,9 +328,11 @@ class SealModel:
             Z0 = self.unknowns(state)
             try:
                 Z, aux, its = self._newton(fun, Z0, self._increment_scale(0.0))
-            except ConvergenceError:
+            except ConvergenceError as exc:
                 if dt < 1e-9 * self.dwell_time:
-                    raise
+                    raise ConvergenceError(
+                        f"the rest before the motion (load.dwell_time) failed at {t:.6g} s of "
+                        f"{self.dwell_time:.6g} s: {exc}") from None
                 dt *= 0.25
                 continue
             state = self._accept(state, Z, aux, 0.0, dt, None, self._mount_film)

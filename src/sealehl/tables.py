@@ -123,9 +123,16 @@ def _cells(body: str) -> list[str]:
     return body.split()
 
 
+def _to_float(cell: str) -> float:
+    """``float(cell)``, but without Python's digit separators (``1_0`` is not 10 in a table)."""
+    if "_" in cell:
+        raise ValueError(cell)
+    return float(cell)
+
+
 def _is_number(cell: str) -> bool:
     try:
-        float(cell)
+        _to_float(cell)
     except ValueError:
         return False
     return True
@@ -183,7 +190,7 @@ class Table:
     def _number(self, lineno: int, k: int, cell: str, positive: bool) -> float:
         where = f"{self.where(lineno)}, column {self._name(k)}"
         try:
-            v = float(cell)
+            v = _to_float(cell)
         except ValueError:
             raise CaseError(f"{where}: {cell!r} is not a number") from None
         if not math.isfinite(v):
