@@ -86,3 +86,15 @@ def test_bare_lengths_in_millimetre_range_warn_and_si_strings_do_not(recwarn):
     assert not [w for w in recwarn if issubclass(w.category, BareNumberWarning)]
     with pytest.warns(BareNumberWarning, match="geometry.width = 40 is 40 m"):
         sealehl.load_case("test_rig", ["geometry.width=40"])
+
+
+def test_a_mesh_beyond_the_machine_memory_is_refused(monkeypatch):
+    from sealehl import budget
+
+    monkeypatch.setattr(budget, "physical_memory", lambda: 1e9)  # a 1 GB machine
+    budget.check_work(sealehl.load_case("test_rig"))  # 461 cells: ~0.75 GB fits
+    case = sealehl.load_case("test_rig", ['geometry.contact_element_size="5 um"',
+                                          "geometry.contact_layers=2"])
+    assert estimate_work(case).memory > 0.8e9  # ~3600 cells: ~0.72 GB + 61 kB a cell
+    with pytest.raises(CaseError, match=r"needs about .* GB, more than 80 % of this machine's 1 GB"):
+        build_model(case)

@@ -15,6 +15,9 @@ region at distance r from the band a stadium of perimeter 2 L_f + pi r,
 
 up to the r where the stadium's area reaches A. It is an estimate (within a factor ~2 of gmsh's
 count on the bundled meshes, tests/test_budget.py), good enough to tell 10^3 from 10^7.
+
+Memory follows the cells (:data:`MEMORY_PER_CELL`, measured): a mesh that would need more than
+80 % of the machine's memory is refused even below ``solver.max_cells`` (1e5 cells is ~6.8 GB).
 """
 
 from __future__ import annotations
@@ -34,6 +37,28 @@ class Work:
     cells: float  # finite elements of the seal mesh (0 for the rigid pad)
     film_nodes: float
     min_steps: float  # end time / dt_max: the fewest steps the stepper can take
+
+    @property
+    def memory(self) -> float:
+        """Estimated peak memory of the run [bytes] (module docstring)."""
+        return MEMORY_BASE + MEMORY_PER_CELL * self.cells
+
+
+#: Peak resident memory of a coupled run, measured (`/usr/bin/time -v sealehl run`, short
+#: history, the rig's O-ring at 1801 and 4977 cells: 0.83 and 1.02 GB): ~0.72 GB of Python,
+#: JAX and XLA, plus ~61 kB a cell (solid tangent, sparse LU, film and records).
+MEMORY_BASE = 0.72e9
+MEMORY_PER_CELL = 61e3
+
+
+def physical_memory() -> float | None:
+    """This machine's memory [bytes], or None where the OS does not say."""
+    import os
+
+    try:
+        return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, OSError, ValueError):
+        return None
 
 
 def graded_cells(area: float, film_length: float, fine: float, coarse: float, growth: float,
@@ -113,6 +138,14 @@ def check_work(case) -> Work:
             f"is about {work.cells:.2g} cells, more than solver.max_cells = {s.max_cells} "
             "(a bare number is in SI units, metres: write \"5 mm\" for millimetres); give "
             "coarser element sizes or raise solver.max_cells"
+        )
+    memory = physical_memory()
+    if memory is not None and work.memory > 0.8 * memory:
+        raise CaseError(
+            f"geometry: the mesh of about {work.cells:.2g} cells needs about "
+            f"{work.memory / 1e9:.3g} GB, more than 80 % of this machine's "
+            f"{memory / 1e9:.3g} GB: give coarser element sizes (solver.max_cells = "
+            f"{s.max_cells} allows more than fits here)"
         )
     return work
 
