@@ -218,7 +218,7 @@ def test_unwritable_output_folder_is_refused_before_the_run(tmp_path):
         ro.mkdir()
         ro.chmod(0o500)
         try:
-            with pytest.raises(sealehl.CaseError, match="cannot be written"):
+            with pytest.raises(sealehl.CaseError, match="cannot write there"):
                 sealehl.run("journal_wedge", ro, overrides=["geometry.nodes=41"])
         finally:
             ro.chmod(0o700)

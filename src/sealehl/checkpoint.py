@@ -10,6 +10,8 @@ A run into ``out/`` keeps its checkpoint in ``out/.checkpoint/``:
   (:class:`~sealehl.solver.stepping.StepperState`: time, proposed step, step index, attempts,
   next stop), the recorder's contents, the VTU fields so far, and the run's status;
 - ``checkpoint.json`` — the same position in words (time, step, status), for people and tests;
+- in the pickle also the SHA-256 of every input file the case names (:data:`~sealehl.case.FILE_FIELDS`:
+  meshes, motion tables, PSDs, profiles): a resume refuses files that changed or vanished;
 - ``case.toml`` — the case;
 - ``stationary/`` — the stationary comparison run's own folder (its case, progress, log,
   checkpoint and, once it is done, its ``results.nc``).
@@ -18,13 +20,15 @@ Files are written to a temporary name, flushed to disk (fsync) and renamed (``os
 a checkpoint is the previous one or the new one, never a torn one. The folder is removed once the
 run's outputs are written complete (a run that ended, completed or failed); it stays after a kill,
 an interrupt or a failed write, and ``sealehl run --resume out`` (:func:`sealehl.resume`)
-continues from it. A new run into the same folder discards it.
+continues from it. A new run into the same folder is refused while it holds one (a checkpoint of
+an unfinished run), unless told to start over (``restart``: the checkpoint is deleted).
 
 A checkpoint is a pickle: resume only checkpoints you (or your runs) wrote.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import pickle
@@ -61,6 +65,8 @@ class Checkpoint:
     recorder: dict = field(default_factory=dict)  # Recorder.contents()
     fields: list = field(default_factory=list)  # (time, model.fields(state)) at snapshots
     failure: str | None = None
+    #: "section.key" -> (absolute path, SHA-256 of its content) of the case's input files
+    inputs: dict = field(default_factory=dict)
     sealehl_version: str = __version__
     format: int = FORMAT
 
@@ -79,6 +85,57 @@ class Checkpoint:
         with warnings.catch_warnings():  # (values in SI, warned about when the run started)
             warnings.simplefilter("ignore")
             return case_from_dict(tomllib.loads(self.case_toml), source="checkpoint")
+
+
+def input_digests(case_toml: str) -> dict:
+    """The SHA-256 of each input file a case (TOML text, file names absolute) names:
+    ``{"motion.file": (path, hexdigest), ...}`` (a file that cannot be read: digest None)."""
+    import tomllib
+
+    from .case import FILE_FIELDS
+
+    data = tomllib.loads(case_toml)
+    found = {}
+    for section, key in FILE_FIELDS:
+        name = (data.get(section) or {}).get(key)
+        if isinstance(name, str):
+            found[f"{section}.{key}"] = (name, _sha256(name))
+    return found
+
+
+def _sha256(path: str) -> str | None:
+    digest = hashlib.sha256()
+    try:
+        with open(path, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                digest.update(block)
+    except (OSError, ValueError):
+        return None
+    return digest.hexdigest()
+
+
+def check_inputs(ckpt: Checkpoint, where: str) -> None:
+    """Raise :class:`CaseError` if an input file of the checkpoint's case changed or vanished
+    since the run started (a resumed run would not continue the same run)."""
+    for name, (path, digest) in (getattr(ckpt, "inputs", None) or {}).items():
+        if digest is None:
+            continue
+        now = _sha256(path)
+        if now != digest:
+            what = "is gone" if now is None and not os.path.exists(path) else (
+                "cannot be read" if now is None else "changed")
+            raise CaseError(f"resume {where!r}: {name} = {path!r} {what} since the run "
+                            "started; restore it, or start the run over (sealehl run CASE -o "
+                            "DIR --restart)")
+
+
+def output_folder_of(path: str | Path) -> Path:
+    """The output folder that ``path`` names: the folder itself, or its parent when ``path`` is
+    its checkpoint folder (``out/.checkpoint``)."""
+    path = Path(path)
+    if path.name == FOLDER:
+        return path.parent
+    return path
 
 
 def checkpoint_folder(path: str | Path) -> Path:
@@ -104,6 +161,7 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
     if not isinstance(ckpt, Checkpoint) or getattr(ckpt, "format", None) != FORMAT:
         raise CaseError(f"resume {str(path)!r}: {file} is not a checkpoint of this sealehl "
                         f"version ({__version__}, checkpoint format {FORMAT})")
+    check_inputs(ckpt, str(path))
     return ckpt
 
 
@@ -158,9 +216,12 @@ class Checkpointer:
     writes a checkpoint of it (periodically, every ``interval`` wall-clock seconds, through
     :meth:`advance`; and when the run is interrupted or its outputs cannot be written)."""
 
-    def __init__(self, folder: str | Path, case_toml: str, interval: float) -> None:
+    def __init__(self, folder: str | Path, case_toml: str, interval: float,
+                 inputs: dict | None = None) -> None:
         self.folder = Path(folder)
         self.case_toml = case_toml
+        #: the input files' digests (:func:`input_digests`), kept from the run's start
+        self.inputs = input_digests(case_toml) if inputs is None else dict(inputs)
         self.interval = float(interval)
         self.recorder = None
         self.fields: list | None = None
@@ -187,7 +248,7 @@ class Checkpointer:
         ckpt = Checkpoint(
             case_toml=self.case_toml, status=self.status, state=state, stepper=stepper,
             recorder=self.recorder.contents() if self.recorder is not None else {},
-            fields=list(self.fields or ()), failure=self.failure,
+            fields=list(self.fields or ()), failure=self.failure, inputs=self.inputs,
         )
         path = write_checkpoint(self.folder, ckpt)
         self._last = time.monotonic()

@@ -35,16 +35,18 @@ class OutputError(SimulationError):
 
 
 class RunInterrupted(KeyboardInterrupt):
-    """A run stopped by Ctrl-C (SIGINT). ``dataset`` holds the steps computed so far
-    (``attrs["status"] == "interrupted"``, None when no step was done); ``out_dir`` is where
+    """A run stopped by Ctrl-C (SIGINT) or SIGTERM. ``dataset`` holds the steps computed so
+    far (``attrs["status"] == "interrupted"``, None when no step was done); ``out_dir`` is where
     :func:`sealehl.run` wrote them and its checkpoint (None for :func:`sealehl.simulate`
-    without one); ``message`` says so in one line."""
+    without one); ``message`` says so in one line; ``signum`` is the signal (2: SIGINT, 15:
+    SIGTERM; ``sealehl run`` exits with 128 + signum)."""
 
-    def __init__(self, message: str, dataset=None, out_dir=None) -> None:
+    def __init__(self, message: str, dataset=None, out_dir=None, signum: int = 2) -> None:
         super().__init__(message)
         self.message = message
         self.dataset = dataset
         self.out_dir = out_dir
+        self.signum = signum
 
 
 class BareNumberWarning(UserWarning):

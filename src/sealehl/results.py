@@ -265,44 +265,16 @@ def os_reason(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text[0] if text else ''}".strip()
 
 
-def check_output_folder(out_dir: str | Path) -> Path:
-    """Make sure the outputs can be written into ``out_dir`` before a run starts: the folder
-    is created if missing, a file is written into it and removed, and the NetCDF backend
-    (h5netcdf on h5py) writes a small file there. Removes stale temporary folders of killed
-    runs. Raises :class:`~sealehl.errors.CaseError` naming the folder and why."""
-    from .errors import CaseError
+def check_output_folder(out_dir: str | Path, option: str | None = None, *,
+                        netcdf: bool = True) -> Path:
+    """Make sure the outputs can be written into ``out_dir`` before a run starts: the NetCDF
+    backend (h5netcdf on h5py) is there and writes a small file into the folder (missing
+    folders are created for the probe and removed again). Raises
+    :class:`~sealehl.errors.CaseError` naming the folder and why. The one check of every
+    subcommand's output folder: :func:`sealehl.outdir.check_output_folder`."""
+    from .outdir import check_output_folder as check
 
-    out = Path(out_dir)
-    where = f"output folder {str(out)!r}"
-    if "\x00" in str(out):
-        raise CaseError(f"{where}: a folder name cannot contain a NUL byte")
-    if out.exists() and not out.is_dir():
-        raise CaseError(f"{where}: is a file, not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise CaseError(f"{where}: cannot be created ({exc.strerror or exc})") from None
-    try:
-        import h5netcdf  # noqa: F401
-        import h5py  # noqa: F401
-    except ImportError as exc:
-        raise CaseError(f"{where}: results.nc cannot be written, the NetCDF backend is missing "
-                        f"({exc}); install it with: pip install h5netcdf h5py") from None
-    remove_stale_temp(out)
-    probe = out / f"{TEMP_PREFIX}{os.getpid()}-probe.nc"
-    try:
-        xr.Dataset({"probe": ("x", np.zeros(1))}).to_netcdf(probe, engine="h5netcdf")
-    except OSError as exc:
-        raise CaseError(f"{where}: cannot be written ({os_reason(exc)})") from None
-    except Exception as exc:  # noqa: BLE001  (a broken backend: h5py without its library, ...)
-        raise CaseError(f"{where}: results.nc cannot be written by the NetCDF backend "
-                        f"({type(exc).__name__}: {exc})") from None
-    finally:
-        try:
-            probe.unlink(missing_ok=True)
-        except OSError:
-            pass
-    return out
+    return check(out_dir, option, netcdf=netcdf)
 
 
 def write_results(ds: xr.Dataset, out_dir: str | Path, *, plots: bool = True,

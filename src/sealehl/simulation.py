@@ -20,10 +20,18 @@ from .budget import check_mesh, check_work
 from .case import Case, case_to_toml, load_case
 from .checkpoint import FOLDER as CHECKPOINT_FOLDER
 from .checkpoint import STATIONARY as STATIONARY_FOLDER
-from .checkpoint import Checkpoint, Checkpointer, read_checkpoint
+from .checkpoint import Checkpoint, Checkpointer, output_folder_of, read_checkpoint
 from .errors import CaseError, OutputError, RunInterrupted, SimulationError
 from .motion_from_case import motion_for_case
-from .results import Recorder, check_output_folder, frame_times, os_reason, write_results
+from .outdir import OutputLock
+from .results import (
+    Recorder,
+    check_output_folder,
+    frame_times,
+    os_reason,
+    remove_stale_temp,
+    write_results,
+)
 from .solver.stepping import StepControl, StepInfo, run_steps
 
 
@@ -208,36 +216,45 @@ class _ProgressBar:
 
 
 class _Sigint:
-    """Ctrl-C (SIGINT) during a run, in the main thread (elsewhere Python's own handling):
-    KeyboardInterrupt at once while a step is solved (the step is dropped), held back while an
-    accepted step is recorded or a checkpoint or the outputs are written (raised when that is
-    done, so the records stay whole), and ignored while an interrupted run is being saved.
+    """Ctrl-C (SIGINT) and SIGTERM (sent by ``timeout``, batch schedulers, ``kill``) during a
+    run, in the main thread (elsewhere Python's own handling; a signal handled by the program
+    already is left to it): KeyboardInterrupt at once while a step is solved (the step is
+    dropped), held back while an accepted step is recorded or a checkpoint or the outputs are
+    written (raised when that is done, so the records stay whole), and ignored while an
+    interrupted run is being saved. :attr:`signum` is the signal that stopped the run.
     One instance per process (:data:`_SIGINT`); entering it again nests."""
 
     def __init__(self) -> None:
         self._depth = 0
-        self._old = None
+        self._old: dict = {}
         self._hold = 0
         self._ignore = 0
         self._pending = False
+        self.signum = signal.SIGINT
 
     def __enter__(self):
-        if self._depth == 0 and threading.current_thread() is threading.main_thread() and (
-                signal.getsignal(signal.SIGINT) is signal.default_int_handler):
-            self._old = signal.signal(signal.SIGINT, self._handle)
+        if self._depth == 0:
+            self.signum = signal.SIGINT
+            if threading.current_thread() is threading.main_thread():
+                for sig, default in ((signal.SIGINT, signal.default_int_handler),
+                                     (getattr(signal, "SIGTERM", None), signal.SIG_DFL)):
+                    if sig is not None and signal.getsignal(sig) is default:
+                        self._old[sig] = signal.signal(sig, self._handle)
         self._depth += 1
         return self
 
     def __exit__(self, *exc) -> None:
         self._depth -= 1
-        if self._depth == 0 and self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
-            self._old = None
+        if self._depth == 0:
+            for sig, old in self._old.items():
+                signal.signal(sig, old)
+            self._old = {}
             self._pending = False
 
     def _handle(self, signum, frame) -> None:
         if self._ignore:
             return
+        self.signum = signum
         if self._hold:
             self._pending = True
             return
@@ -245,7 +262,8 @@ class _Sigint:
 
     @contextlib.contextmanager
     def held(self):
-        """Hold Ctrl-C back inside; raise it at the end (unless another exception is raised)."""
+        """Hold the signal back inside; raise it at the end (unless another exception is
+        raised)."""
         self._hold += 1
         try:
             yield
@@ -257,7 +275,7 @@ class _Sigint:
 
     @contextlib.contextmanager
     def ignored(self):
-        """Ignore Ctrl-C inside (the interrupted run is being saved)."""
+        """Ignore the signals inside (the interrupted run is being saved)."""
         self._ignore += 1
         try:
             yield
@@ -265,15 +283,25 @@ class _Sigint:
             self._ignore -= 1
             self._pending = False
 
+    def name(self) -> str:
+        """The stopping signal's words in messages: "" for Ctrl-C, " by SIGTERM" else."""
+        return "" if self.signum == signal.SIGINT else f" by {signal.Signals(self.signum).name}"
+
 
 _SIGINT = _Sigint()
 
 
 def _interrupt_message(ds, where: str) -> str:
+    how = _SIGINT.name()
     if ds is None or ds.sizes.get("time", 0) == 0:
-        return "interrupted before the first step: nothing computed"
-    return (f"interrupted at t = {float(ds['time'].values[-1]):.6g} s after "
+        return f"interrupted{how} before the first step: nothing computed"
+    return (f"interrupted{how} at t = {float(ds['time'].values[-1]):.6g} s after "
             f"{ds.sizes['time'] - 1} steps; {where}")
+
+
+def _interrupted(message: str, ds=None, out=None) -> RunInterrupted:
+    """RunInterrupted with the stopping signal's number (``signum``: SIGINT or SIGTERM)."""
+    return RunInterrupted(message, ds, out, int(_SIGINT.signum))
 
 
 def simulate(
@@ -285,6 +313,7 @@ def simulate(
     fields: list | None = None,
     checkpoint: str | Path | Checkpointer | None = None,
     resume: str | Path | Checkpoint | None = None,
+    _model=None,
 ) -> xr.Dataset:
     """Run a case and return its results Dataset (DESIGN.md §7 variable names, SI units).
 
@@ -314,7 +343,8 @@ def simulate(
     ``attrs["status"] == "failed"`` with the reason in ``attrs["failure"]``; no exception is
     raised for a failed simulation (invalid input still raises :class:`CaseError`). Ctrl-C
     raises :class:`~sealehl.errors.RunInterrupted` (a KeyboardInterrupt) holding the steps so
-    far (``attrs["status"] == "interrupted"``), after writing a checkpoint if asked to.
+    far (``attrs["status"] == "interrupted"``), after writing a checkpoint if asked to; so
+    does SIGTERM (``signum`` 15).
     """
     ckpt = None
     if resume is not None:
@@ -330,7 +360,8 @@ def simulate(
         saver = Checkpointer(checkpoint, case_to_toml(case, files_from=Path.cwd()),
                              case.output.checkpoint_interval)
     finished = ckpt is not None and ckpt.finished  # only the outputs were left to write
-    model = None if finished else build_model(case)
+    # (_model: the case's model, built already by run, which checks the input before the run)
+    model = None if finished else _model if _model is not None else build_model(case)
     frames = frame_times(case.end_time, case.output.frames)
     recorder = Recorder(model, case.output.snapshots, frames)
     start = None
@@ -393,7 +424,7 @@ def simulate(
             with _SIGINT, _SIGINT.ignored():
                 path = saver.save()
             where = f"checkpoint in {saver.folder}" if path else "no checkpoint"
-        raise RunInterrupted(_interrupt_message(ds if recorder.times else None, where), ds)
+        raise _interrupted(_interrupt_message(ds if recorder.times else None, where), ds)
     return ds
 
 
@@ -406,6 +437,7 @@ def run(
     plots: bool | None = None,
     hooks: Iterable[Callable[[StepInfo], None]] = (),
     resume: str | Path | None = None,
+    restart: bool = False,
 ) -> xr.Dataset:
     """Simulate a case and write ``results.nc``, ``timeseries.csv`` and plots to ``out_dir``.
 
@@ -413,13 +445,18 @@ def run(
     the group "stationary" of ``results.nc`` (dashed in the figures); its status is
     ``ds.attrs["stationary_status"]`` (and ``"stationary_failure"``).
 
-    The output folder is checked before the run (it can be created and written, the NetCDF
-    backend works; else :class:`CaseError`). While the run goes on, its checkpoint is kept in
-    ``out_dir/.checkpoint/`` (every ``output.checkpoint_interval`` seconds) and removed once
-    the outputs are written. ``resume=DIR`` continues the unfinished run of the output folder
-    ``DIR`` from its checkpoint (give no case) and writes its outputs there (:func:`resume`).
+    Every input check (the case, its size limits, its input files, the mesh) comes first, then
+    the output folder is checked (it can be created and written, the NetCDF backend works):
+    a :class:`CaseError` from either changes nothing in ``out_dir``. The run then holds a lock
+    on the folder (``out_dir/.sealehl.lock``; a second run into it is refused with a
+    CaseError). While the run goes on, its checkpoint is kept in ``out_dir/.checkpoint/``
+    (every ``output.checkpoint_interval`` seconds) and removed once the outputs are written.
+    A folder holding the checkpoint of an unfinished run is refused (CaseError) unless
+    ``restart=True``, which deletes it. ``resume=DIR`` continues the unfinished run of the
+    output folder ``DIR`` from its checkpoint (give no case) and writes its outputs there
+    (:func:`resume`); input files that changed since the run started are refused.
 
-    Ctrl-C writes the steps so far (``status = "interrupted"``) and the checkpoint, then raises
+    Ctrl-C or SIGTERM writes the steps so far (``status = "interrupted"``) and the checkpoint, then raises
     :class:`~sealehl.errors.RunInterrupted` (a KeyboardInterrupt). Outputs that cannot be
     written at the end raise :class:`~sealehl.errors.OutputError`, the run kept in its
     checkpoint. ``hooks`` receive every accepted :class:`StepInfo` (as for :func:`simulate`).
@@ -431,21 +468,63 @@ def run(
         if case is not None or overrides:
             raise CaseError(f"resume {str(resume)!r}: the case comes from the checkpoint; give "
                             "no case or overrides with it")
-        out_dir = Path(resume)
-        if out_dir.name == CHECKPOINT_FOLDER:  # the checkpoint folder itself
-            out_dir = out_dir.parent
-        ckpt = read_checkpoint(out_dir)
+        if restart:
+            raise CaseError(f"resume {str(resume)!r}: restart starts the run over; give one "
+                            "of them")
+        if isinstance(resume, str) and not resume:
+            raise CaseError("resume '': an empty folder name; give the output folder")
+        out_dir = output_folder_of(resume)  # (the checkpoint folder itself: its output folder)
+        ckpt = read_checkpoint(out_dir)  # (also refuses input files that changed)
         case = ckpt.case()
     elif not isinstance(case, Case):
         case = load_case(case, overrides)
-    out = check_output_folder(out_dir)  # before any work: CaseError naming the folder
+    # every input check before the folder is touched and the stationary run started
+    model = None if ckpt is not None and ckpt.finished else build_model(case)
+    out = check_output_folder(out_dir)  # CaseError naming the folder; leaves nothing behind
+    with OutputLock(out):  # (CaseError: in use by another run)
+        return _run_locked(case, out, ckpt, model, restart=restart, progress=progress,
+                           plots=plots, hooks=hooks)
+
+
+def _unfinished_run(out: Path, folder: Path, restart: bool) -> None:
+    """Before a new run into ``out``: refuse a folder that holds an unfinished run's
+    checkpoint (unless ``restart``); remove what is left of an earlier run's checkpoint."""
+    import json
+    import shutil
+
+    from .checkpoint import FILE, STEPPING
+
+    if (folder / FILE).is_file() and not restart:
+        try:
+            info = json.loads((folder / "checkpoint.json").read_text())
+        except (OSError, ValueError):
+            info = {}
+        status, t = info.get("status", "unknown"), info.get("time")
+        at = f"t = {t:.6g} s, " if isinstance(t, (int, float)) else ""
+        what = (f"stopped at {at}status {status}" if status in STEPPING or status == "unknown"
+                else f"status {status}, its outputs not written")
+        raise CaseError(f"output folder {str(out)!r} holds an unfinished run ({what}): continue "
+                        f"it with: sealehl run --resume {out}, or start over with --restart "
+                        "(deletes its checkpoint; Python: sealehl.run(..., restart=True))")
+    # (restart, or only leftovers of a run killed before its first step: a new run)
+    shutil.rmtree(folder, ignore_errors=True)
+
+
+def _run_locked(case: Case, out: Path, ckpt, model, *, restart: bool, progress: bool,
+                plots: bool | None, hooks) -> xr.Dataset:
+    """:func:`run` once the input is checked and the output folder locked."""
+    from .checkpoint import FILE
+
     folder = out / CHECKPOINT_FOLDER
     if ckpt is None:
-        import shutil
-
-        shutil.rmtree(folder, ignore_errors=True)  # an unfinished earlier run's: a new run
+        _unfinished_run(out, folder, restart)
+    elif not (folder / FILE).is_file():  # (resumed by another run meanwhile)
+        raise CaseError(f"resume {str(out)!r}: no checkpoint there any more; another run "
+                        "finished it meanwhile")
+    remove_stale_temp(out)  # temporary folders of writers killed before they removed theirs
     saver = Checkpointer(folder, case_to_toml(case, files_from=Path.cwd()),
-                         case.output.checkpoint_interval)
+                         case.output.checkpoint_interval,
+                         inputs=getattr(ckpt, "inputs", None) or None)
     fields: list = []
     ds = stationary = None
     with _SIGINT:
@@ -460,7 +539,7 @@ def run(
                        if progress else None)
                 try:
                     ds = simulate(None if ckpt else case, hooks=[*hooks, bar] if bar else hooks,
-                                  fields=fields, checkpoint=saver, resume=ckpt)
+                                  fields=fields, checkpoint=saver, resume=ckpt, _model=model)
                     if job:
                         stationary = job.result(wait=bar.refresh if bar else None)
                 except KeyboardInterrupt as exc:
@@ -490,7 +569,7 @@ def run(
                 _write(ds, out, fields, stationary, case.output.plots if plots is None else plots)
         except KeyboardInterrupt:  # (held back until the outputs were complete)
             saver.discard()
-            raise RunInterrupted(f"interrupted after the results were written to {out}/ "
+            raise _interrupted(f"interrupted after the results were written to {out}/ "
                                  "(complete)", ds, out) from None
         except Exception as exc:  # noqa: BLE001  (a full disk, a folder gone read-only, ...)
             with _SIGINT.ignored():
@@ -550,7 +629,7 @@ def _save_interrupted(ds, stationary, out: Path, saver: Checkpointer, fields: li
     if ds is None or ds.sizes.get("time", 0) == 0:
         if not kept:
             saver.discard()
-        raise RunInterrupted(_interrupt_message(None, ""), None, out)
+        raise _interrupted(_interrupt_message(None, ""), None, out)
     ds.attrs["status"] = "interrupted"
     _add_stationary_status(ds, stationary)
     how = f"continue with: sealehl run --resume {out}" if kept else "no checkpoint to resume"
@@ -558,9 +637,9 @@ def _save_interrupted(ds, stationary, out: Path, saver: Checkpointer, fields: li
         _write(ds, out, fields, stationary, plots)
     except Exception as exc:  # noqa: BLE001  (as in run: the checkpoint is kept)
         reason = os_reason(exc)
-        raise RunInterrupted(_interrupt_message(
+        raise _interrupted(_interrupt_message(
             ds, f"the results could not be written to {out}/ ({reason}); {how}"), ds, out) from None
-    raise RunInterrupted(_interrupt_message(
+    raise _interrupted(_interrupt_message(
         ds, f"results so far written to {out}/ (marked interrupted); {how}"), ds, out)
 
 
@@ -639,14 +718,14 @@ class _Background:
         return xr.Dataset(attrs={"status": "failed", "failure": f"child process: {reason}"})
 
     def interrupt(self, timeout: float = 60.0) -> xr.Dataset | None:
-        """Pass Ctrl-C on to the child and return what it computed (None if nothing): its
+        """Pass Ctrl-C (or SIGTERM) on to the child and return what it computed (None if nothing): its
         results if it had finished, else its steps so far (status "interrupted")."""
         import subprocess
 
         if self._proc is not None and self._proc.poll() is None:
             try:
                 if os.name == "posix":  # (elsewhere no SIGINT: it is stopped, its checkpoint kept)
-                    self._proc.send_signal(signal.SIGINT)
+                    self._proc.send_signal(_SIGINT.signum)  # (the signal the parent got)
                 self._proc.wait(timeout if os.name == "posix" else 0)
             except subprocess.TimeoutExpired:
                 pass
@@ -709,8 +788,8 @@ def _simulate_to_file(case_path: str, nc_path: str, progress_path: str | None = 
     """Child-process entry of :class:`_Background`: simulate a case file into NetCDF, writing
     each accepted step's ``time dt iterations`` to ``progress_path`` (replaced each time).
     With ``checkpoint`` (a folder), checkpoints go there and a checkpoint found there is
-    resumed; after Ctrl-C the steps so far go to ``interrupted.nc`` beside ``nc_path`` (exit
-    code 130). With ``parent`` (its process id), the process ends when its parent does."""
+    resumed; after Ctrl-C (SIGTERM) the steps so far go to ``interrupted.nc`` beside ``nc_path``
+    (exit code 130; 143). With ``parent`` (its process id), the process ends when its parent does."""
     import sys
 
     if parent is not None:
@@ -736,7 +815,7 @@ def _simulate_to_file(case_path: str, nc_path: str, progress_path: str | None = 
             with _SIGINT.ignored():
                 if exc.dataset is not None:
                     _write_netcdf(exc.dataset, Path(nc_path).with_name("interrupted.nc"))
-            sys.exit(130)
+            sys.exit(128 + exc.signum)
         with _SIGINT.ignored():  # (done: a late Ctrl-C does not lose the results)
             _write_netcdf(ds, Path(nc_path))
 

@@ -7,8 +7,8 @@ from typing import Annotated
 
 import typer
 
+from ..outdir import check_output_folder
 from . import app
-from ._output import check_output_folder
 
 #: The case sections ``sealehl contact`` uses (a file may hold just these).
 CONTACT_SECTIONS = ("title", "material", "rod", "contact")
@@ -71,7 +71,7 @@ def contact_command(
     """Write OUT/contact.csv (separation_m, pressure_Pa, area_ratio) and plots."""
     from ..contact.from_case import write_contact_files
 
-    check_output_folder(out)
+    check_output_folder(out, "-o/--out")
     loaded = load_contact_case(case, set_)
     path = write_contact_files(loaded, out, plots=plots)
     typer.echo(f"contact curves written to {path}")

@@ -9,8 +9,8 @@ from typing import Annotated
 
 import typer
 
+from ..outdir import check_output_folder
 from . import app
-from ._output import check_output_folder
 
 material_app = typer.Typer(
     help="Fit rubber material laws to test data (hyperelastic, Prony series).",
@@ -70,7 +70,7 @@ def fit_command(
             f"Allowed: {', '.join(law_names())}"
         )
     if out is not None:
-        check_output_folder(out)
+        check_output_folder(out, "-o/--out")
     if not (math.isfinite(poisson) and 0.0 < poisson < 0.5):
         raise CaseError(f"--poisson {poisson!r}: must lie in (0, 0.5), e.g. 0.49")
     lam, P, modes = read_stress_stretch_csv(data, field="material fit DATA")
@@ -162,7 +162,7 @@ def fit_prony_command(
             raise CaseError(f"--wlf {wlf!r} --temperature {temperature!r}: the shift factor a_T "
                             f"= {shift!r} is not a positive finite number")
     if out is not None:
-        check_output_folder(out)
+        check_output_folder(out, "-o/--out")
     f, Es, El = read_dma_csv(data, field="material fit-prony DATA")
     result = fit_prony(f, Es, El, per_decade=per_decade)
     d = result.as_dict()

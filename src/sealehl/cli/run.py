@@ -14,39 +14,51 @@ from . import app
 @app.command("run")
 def run_command(
     case: Annotated[Path | None, typer.Argument(help="case file (TOML); default: bundled case")] = None,
-    out: Annotated[Path | None, typer.Option("-o", "--out", help="output folder [default: out]")] = None,
+    out: Annotated[str | None, typer.Option("-o", "--out", help="output folder [default: out]")] = None,
     set_: Annotated[
         list[str] | None,
         typer.Option("--set", help="override, e.g. --set lubricant.kinematic_viscosity='100 mm^2/s'"),
     ] = None,
     progress: Annotated[bool, typer.Option(help="show a progress bar")] = True,
     plots: Annotated[bool, typer.Option(help="write PNG plots")] = True,
-    resume: Annotated[Path | None, typer.Option(
+    resume: Annotated[str | None, typer.Option(
         "--resume", help="continue the unfinished (killed, interrupted, unwritten) run of this "
         "output folder from its checkpoint, and write its outputs there")] = None,
+    restart: Annotated[bool, typer.Option(
+        "--restart", help="start over in an output folder that holds an unfinished run "
+        "(deletes its checkpoint)")] = False,
 ) -> None:
     """Simulate a case and write results.nc, timeseries.csv and plots to the output folder."""
     from ..case import load_case
+    from ..checkpoint import output_folder_of
     from ..errors import CaseError, OutputError, RunInterrupted
     from ..simulation import run
 
     try:
+        if out == "":
+            raise CaseError("-o/--out '': an empty folder name; give a folder, e.g. -o out")
         if resume is not None:
+            if resume == "":
+                raise CaseError("--resume '': an empty folder name; give the output folder")
             if case is not None or set_:
-                raise CaseError(f"--resume {str(resume)!r}: the case comes from the checkpoint; "
+                raise CaseError(f"--resume {resume!r}: the case comes from the checkpoint; "
                                 "give no case file or --set with it")
-            if out is not None and Path(out).resolve() != Path(resume).resolve():
-                raise CaseError(f"--resume {str(resume)!r}: writes into that folder; -o {out} "
-                                "names another")
-            out = resume
+            if restart:
+                raise CaseError(f"--resume {resume!r}: --restart starts the run over; give one "
+                                "of them")
+            folder = output_folder_of(resume)  # (X/.checkpoint: the output folder X)
+            if out is not None and Path(out).resolve() != folder.resolve():
+                raise CaseError(f"--resume {resume!r}: writes into {folder}/; -o {out} "
+                                "names another folder")
+            out = folder
             ds = run(resume=resume, progress=progress, plots=plots)
         else:
-            out = Path("out") if out is None else out
+            out = Path("out") if out is None else Path(out)
             loaded = load_case(case, set_)  # invalid input stops here: nothing is written
-            ds = run(loaded, out, progress=progress, plots=plots)
-    except RunInterrupted as exc:  # Ctrl-C: what was computed is written, and the checkpoint
+            ds = run(loaded, out, progress=progress, plots=plots, restart=restart)
+    except RunInterrupted as exc:  # Ctrl-C, SIGTERM: what was computed is written, and the checkpoint
         typer.echo(exc.message, err=True)
-        raise typer.Exit(130) from None
+        raise typer.Exit(128 + exc.signum) from None
     except OutputError as exc:
         typer.echo(f"error: {exc}", err=True)
         raise typer.Exit(1) from None
