@@ -109,3 +109,13 @@ def test_usage_error_exit_2_without_traceback():
     proc = _run("run", "--no-such-option")
     assert proc.returncode == 2
     assert "No such option" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_snapshots_after_the_end_time_are_named_in_a_warning(tmp_path):
+    # the wedge's snapshots are at 0.2, 0.5 and 1 s: a 0.4 s motion cannot record the last two
+    proc = _run("run", "journal_wedge", "-o", str(tmp_path / "out"), "--no-progress",
+                *FAST_WEDGE, "--set", "motion.points=[[0, 0], [0.4, 0.2]]",
+                "--set", "solver.dt_max=0.1", "--set", "solver.dt_initial=0.1")
+    assert proc.returncode == 0, proc.stderr
+    assert ("warning: output.snapshots at 0.5, 1 s come after the end time 0.4 s: not recorded"
+            in proc.stderr)

@@ -55,6 +55,11 @@ def run_command(
         else:
             out = Path("out") if out is None else Path(out)
             loaded = load_case(case, set_)  # invalid input stops here: nothing is written
+            late = [t for t in loaded.output.snapshots if t > loaded.end_time * (1 + 1e-12)]
+            if late:
+                typer.echo(f"warning: output.snapshots at {', '.join(f'{t:g}' for t in late)} s "
+                           f"come after the end time {loaded.end_time:g} s: not recorded",
+                           err=True)
             ds = run(loaded, out, progress=progress, plots=plots, restart=restart)
     except RunInterrupted as exc:  # Ctrl-C, SIGTERM: what was computed is written, and the checkpoint
         typer.echo(exc.message, err=True)
