@@ -19,8 +19,9 @@ import scipy.sparse.linalg as spla
 from _timing import median_time
 
 import sealehl
-from sealehl.simulation import build_model, stationary_variant
+from sealehl.build import build_model
 from sealehl.solver.stepping import StepControl, run_steps
+from sealehl.stationary import stationary_variant
 
 
 def full_run() -> None:

@@ -10,8 +10,8 @@ import pytest
 
 import sealehl
 from sealehl.budget import estimate_work
+from sealehl.build import build_model, mesh_for_case
 from sealehl.errors import BareNumberWarning, CaseError
-from sealehl.simulation import build_model, mesh_for_case
 
 LIP = ('geometry={kind="lip", points=[["-2 mm", "0.6 mm"], ["0 mm", "0 mm"], ["1 mm", "0.5 mm"],'
        ' ["2 mm", "1 mm"], ["2 mm", "3 mm"], ["-2 mm", "3 mm"]], film_segment=[0, 2], '

@@ -1,7 +1,7 @@
 """Fuzzing of case input (issue 11, items 2 and 5): malformed case dictionaries, TOML texts and
 ``--set`` values, generated with hypothesis from the bundled cases, go through
 :func:`sealehl.case.load_case` (or ``case_from_dict``) and then through the object-building step
-:func:`sealehl.simulation.build_model` (no simulation is run).
+:func:`sealehl.build.build_model` (no simulation is run).
 
 Each example must end in one of two outcomes: a :class:`~sealehl.errors.CaseError` whose message
 names the case field (``geometry.width``, ``[rod]``, ``--set ...``) or the case file, or success.
@@ -307,7 +307,7 @@ def _cheap(case) -> bool:
 
 def check(test: str, load, build: bool = True) -> None:
     """Run ``load()`` (-> a Case) and build_model on it; count the outcome, record a failure."""
-    from sealehl.simulation import build_model
+    from sealehl.build import build_model
 
     counts = COUNTS.setdefault(test, Counter())
     old = signal.signal(signal.SIGALRM, _alarm)
@@ -515,7 +515,7 @@ def test_motion_kind_list_is_a_clear_error():
 
 def test_values_at_the_edges_of_the_ranges_build():
     """The range bounds themselves are accepted and build (no overflow at the edges)."""
-    from sealehl.simulation import build_model
+    from sealehl.build import build_model
 
     for sets in (['geometry.h_outlet="1 pm"', 'geometry.h_inlet="1 um"'],
                  ['lubricant.kinematic_viscosity="1e6 m^2/s"'],

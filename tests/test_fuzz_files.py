@@ -358,7 +358,7 @@ def _rod(folder: Path, content: bytes, name: str, key: str) -> str:
 
 
 def _msh(folder: Path, content: bytes, name: str) -> str:
-    from sealehl.simulation import mesh_for_case
+    from sealehl.build import mesh_for_case
 
     name = _write(folder, name, content, ".msh")
     case_file = _case_file(folder, {"geometry": {"kind": "mesh", "file": name},
@@ -608,7 +608,7 @@ def test_psd_errors(tmp_path, content, match):
     (b"$MeshFormat\n4.1 1 8\n\x00\x01\x02", r"geometry.file = .*m.msh': mesh file"),
 ])
 def test_msh_errors_name_geometry_file(tmp_path, content, match):
-    from sealehl.simulation import mesh_for_case
+    from sealehl.build import mesh_for_case
 
     (tmp_path / "m.msh").write_bytes(content)
     case = load_case(_case_file(tmp_path, {"geometry": {"kind": "mesh", "file": "m.msh"},

@@ -242,12 +242,13 @@ def test_sigterm_is_handled_like_ctrl_c(tmp_path):
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGTERM")
 def test_sigterm_is_passed_on_to_the_stationary_run(tmp_path, monkeypatch):
-    from sealehl import simulation
+    from sealehl.interrupts import INTERRUPTS
+    from sealehl.stationary import StationaryProcess
 
     case = sealehl.load_case("journal_wedge", ["geometry.nodes=41", "solver.dt_max=0.001",
                                                "solver.dt_initial=0.001"])
-    monkeypatch.setattr(simulation._SIGINT, "signum", signal.SIGTERM)  # what the parent got
-    with simulation._Background(case, tmp_path / "stationary") as job:
+    monkeypatch.setattr(INTERRUPTS, "signum", signal.SIGTERM)  # what the parent got
+    with StationaryProcess(case, tmp_path / "stationary") as job:
         deadline = time.monotonic() + 60
         while job.progress() is None:
             assert job._proc.poll() is None and time.monotonic() < deadline

@@ -93,8 +93,8 @@ def steady_films(speeds=SETUP["speeds"], contact_element_size=SETUP["contact_ele
                  normal_force=SETUP["normal_force"]):
     """Run the case through its model (steps of :func:`step_times`) and return the case and
     the converged states at the plateau ends (steady films at each speed)."""
+    from ..build import build_model
     from ..case import case_from_dict
-    from ..simulation import build_model
 
     case = case_from_dict(moes_case(speeds, contact_element_size, normal_force))
     model = build_model(case)
