@@ -91,11 +91,20 @@ def _processes_naming(text: str) -> list[int]:
     return found
 
 
-def _wait_for_checkpoint(out, proc, t_min: float, timeout: float = 120.0) -> dict:
-    """The checkpoint's position once it has passed t_min (the run still going)."""
+def _wait_for_checkpoint(out, proc, t_min: float, timeout: float = 120.0,
+                         child_done_by: float | None = None) -> dict:
+    """The checkpoint's position once it has passed t_min (the run still going); with
+    ``child_done_by``, any checkpoint once the stationary child has passed that time."""
     info = out / ".checkpoint" / "checkpoint.json"
+    child = out / ".checkpoint" / "stationary" / "progress.txt"
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
+        if child_done_by is not None:
+            try:
+                if float(child.read_text().split()[0]) >= child_done_by:
+                    t_min = 0.0
+            except (OSError, ValueError, IndexError):
+                pass
         assert proc.poll() is None, proc.communicate()[1]
         try:
             pos = json.loads(info.read_text())
@@ -122,7 +131,9 @@ def test_sigkill_halfway_leaves_no_process_and_resume_is_bit_identical(tmp_path,
     proc = subprocess.Popen([*SEALEHL, "run", "journal_wedge", "-o", str(out), "--no-progress",
                              "--no-plots", *_sets(WEDGE)], stderr=subprocess.PIPE, text=True)
     try:
-        pos = _wait_for_checkpoint(out, proc, 0.3)
+        # halfway: the run's checkpoint past 0.3 s, or sooner should the stationary child (a
+        # race on a loaded machine) be near its end: the child must still run when killed
+        pos = _wait_for_checkpoint(out, proc, 0.3, child_done_by=0.7)
         kids = _children(proc.pid)
         assert kids, "the stationary run's process"
         for kid in kids:  # its files are in the run's checkpoint folder, not in a temp folder

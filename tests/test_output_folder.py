@@ -140,8 +140,10 @@ def test_a_locked_output_folder_is_refused(tmp_path):
 def test_two_runs_at_once_into_one_folder(tmp_path):
     out = tmp_path / "out"
     cmd = [*SEALEHL, "run", "journal_wedge", "-o", str(out), "--no-progress", "--no-plots",
-           "--set", "geometry.nodes=41", "--set", "solver.dt_max=0.01",
-           "--set", "solver.dt_initial=0.01", "--set", "output.compare_stationary=true"]
+           "--set", "geometry.nodes=41", "--set", "solver.dt_max=0.002",
+           "--set", "solver.dt_initial=0.002", "--set", "output.compare_stationary=true"]
+    # (500 steps: the first run must outlast the second's start, imports and checks included,
+    # on a loaded machine)
     first = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 60
