@@ -287,3 +287,21 @@ def test_one_folder_check_for_every_subcommand(tmp_path):
     assert not Path(sealehl.__file__).parent.joinpath("cli", "_output.py").exists()
     proc = _run("run", "journal_wedge", "-o", str(a_file), "--no-progress")
     assert proc.returncode == 2 and "exists and is not a folder" in proc.stderr
+
+
+def test_a_case_error_found_while_the_model_is_built_leaves_nothing(tmp_path):
+    # the stationary run starts before the main model is built (it is the longer path); an
+    # error found in that build (here: the contact-area friction law on a smooth rod) must
+    # still leave no folder, no checkpoint and no child behind
+    case = sealehl.load_case("test_rig", [
+        'rod={roughness="smooth"}', 'friction.model="contact-area"',
+        'friction.shear_strength="1 MPa"', "motion.points=[[0, 0], [0.01, 0.0003]]",
+        "output.frames=0", "output.snapshots=[]", "output.compare_stationary=true"])
+    out = tmp_path / "new" / "out"
+    with pytest.raises(CaseError, match="contact-area"):
+        sealehl.run(case, out)
+    assert not (tmp_path / "new").exists()
+    if sys.platform.startswith("linux"):  # (no process names the folder: the child is gone)
+        from test_interrupt_resume import _processes_naming
+
+        assert _processes_naming(str(tmp_path)) == []

@@ -15,6 +15,21 @@ from .errors import CaseError
 from .motion_from_case import motion_for_case
 
 
+def check_inputs(case: Case) -> None:
+    """The checks of :func:`build_model` that read the user's files or refuse a size — the work
+    estimate, the motion table, the mesh, the rod's spectrum — without building the model
+    (CaseError; :func:`~sealehl.simulation.run` calls it before it touches the output folder
+    and starts the stationary run, then builds the model while that run starts)."""
+    check_work(case)
+    motion_for_case(case.motion)
+    if case.geometry.kind != "slider":
+        from .contact.from_case import contact_table_for_case
+
+        case.require_seal_sections()
+        check_mesh(mesh_for_case(case), case)
+        contact_table_for_case(case)  # (cached: the model's build reuses it)
+
+
 def build_model(case: Case):
     """The model object for a case: the rigid-pad film model or the coupled seal model.
 

@@ -103,7 +103,7 @@ class OutputLock:
         self.folder = Path(folder)
         self.path = self.folder / LOCK_FILE
         self._fd: int | None = None
-        self._created = False
+        self._created: list[Path] = []
 
     def __enter__(self):
         try:
@@ -111,8 +111,9 @@ class OutputLock:
         except ImportError:  # (not on every platform: no lock)
             return self
         if not self.folder.is_dir():
+            missing = [self.folder, *(p for p in self.folder.parents if not p.exists())]
             self.folder.mkdir(parents=True, exist_ok=True)
-            self._created = True
+            self._created = missing  # (deepest first: removed in this order when still empty)
         while True:
             fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
             try:
@@ -149,9 +150,9 @@ class OutputLock:
         self._remove_created()
 
     def _remove_created(self) -> None:
-        if self._created:
+        for folder in self._created or ():
             try:
-                self.folder.rmdir()  # (only if empty)
+                folder.rmdir()  # (only if empty)
             except OSError:
-                pass
-            self._created = False
+                break
+        self._created = []

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from .build import build_model
+from .build import build_model, check_inputs
 from .case import Case, case_to_toml, load_case
 from .checkpoint import FOLDER as CHECKPOINT_FOLDER
 from .checkpoint import STATIONARY as STATIONARY_FOLDER
@@ -246,8 +246,12 @@ def run(
         case = ckpt.case()
     elif not isinstance(case, Case):
         case = load_case(case, overrides)
-    # every input check before the folder is touched and the stationary run started
-    model = None if ckpt is not None and ckpt.finished else build_model(case)
+    # the input checks before the folder is touched and the stationary run started; the
+    # model is built once that run is under way (a CaseError of the build then removes what
+    # the run created: its checkpoint folder, and the folder if the run made it)
+    if ckpt is None or not ckpt.finished:
+        check_inputs(case)
+    model = None
     out = check_output_folder(out_dir)  # CaseError naming the folder; leaves nothing behind
     with OutputLock(out):  # (CaseError: in use by another run)
         return _run_locked(case, out, ckpt, model, restart=restart, progress=progress,
@@ -322,7 +326,7 @@ def _run_locked(case: Case, out: Path, ckpt, model, *, restart: bool, progress: 
                         if bar:
                             bar.stop()
                             bar = None
-                        _saveinterrupted_error(ds, stationary, out, saver, fields,
+                        _save_interrupted(ds, stationary, out, saver, fields,
                                           case.output.plots if plots is None else plots)
                 finally:
                     if bar:
@@ -390,7 +394,7 @@ def _output_error(exc: Exception, out: Path, saver: Checkpointer) -> OutputError
                        "be kept either: the run is lost")
 
 
-def _saveinterrupted_error(ds, stationary, out: Path, saver: Checkpointer, fields: list,
+def _save_interrupted(ds, stationary, out: Path, saver: Checkpointer, fields: list,
                       plots: bool) -> None:
     """After Ctrl-C: write the steps so far (marked interrupted) and raise RunInterrupted."""
     kept = (saver.folder / "checkpoint.pkl").is_file()
