@@ -9,19 +9,18 @@
 
 from __future__ import annotations
 
-from .persson import (
-    DEFAULT_GAMMA,
-    CappedWall,
-    ContactTable,
-    NoContact,
-    area_ratio,
-    contact_curves,
-    contact_table,
-    effective_modulus,
-    mean_separation,
-)
-from .psd import PSD, psd_1d_to_2d, psd_2d_to_1d, self_affine
-from .rubber_friction import complex_modulus, friction_coefficient
+import importlib
+
+#: Public names and their modules, imported on first use: ``persson`` and
+#: ``rubber_friction`` load JAX (~1.4 s), which validating a case's spectrum (``psd``) does not
+#: need.
+_NAMES = {
+    **dict.fromkeys(("DEFAULT_GAMMA", "CappedWall", "ContactTable", "NoContact", "area_ratio",
+                     "contact_curves", "contact_table", "effective_modulus", "mean_separation"),
+                    "persson"),
+    **dict.fromkeys(("PSD", "psd_1d_to_2d", "psd_2d_to_1d", "self_affine"), "psd"),
+    **dict.fromkeys(("complex_modulus", "friction_coefficient"), "rubber_friction"),
+}
 
 __all__ = [
     "DEFAULT_GAMMA",
@@ -40,3 +39,9 @@ __all__ = [
     "psd_2d_to_1d",
     "self_affine",
 ]
+
+
+def __getattr__(name: str):
+    if name in _NAMES:
+        return getattr(importlib.import_module(f".{_NAMES[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
