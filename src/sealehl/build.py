@@ -20,8 +20,7 @@ def check_inputs(case: Case) -> None:
     estimate, the motion table, the mesh, the rod's spectrum — without building the model
     (CaseError; :func:`~sealehl.simulation.run` calls it before it touches the output folder
     and starts the stationary run, then builds the model while that run starts)."""
-    check_work(case)
-    motion_for_case(case.motion)
+    check_work(case)  # (reads the motion table too: case.end_time)
     if case.geometry.kind != "slider":
         from .contact.from_case import contact_table_for_case
 

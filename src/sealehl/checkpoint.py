@@ -78,13 +78,10 @@ class Checkpoint:
     def case(self):
         """The case, from its TOML text."""
         import tomllib
-        import warnings
 
         from .case import case_from_dict
 
-        with warnings.catch_warnings():  # (values in SI, warned about when the run started)
-            warnings.simplefilter("ignore")
-            return case_from_dict(tomllib.loads(self.case_toml), source="checkpoint")
+        return case_from_dict(tomllib.loads(self.case_toml), source="checkpoint")
 
 
 def input_digests(case_toml: str) -> dict:
@@ -114,7 +111,7 @@ def _sha256(path: str) -> str | None:
     return digest.hexdigest()
 
 
-def check_inputs(ckpt: Checkpoint, where: str) -> None:
+def check_input_files(ckpt: Checkpoint, where: str) -> None:
     """Raise :class:`CaseError` if an input file of the checkpoint's case changed or vanished
     since the run started (a resumed run would not continue the same run)."""
     for name, (path, digest) in (getattr(ckpt, "inputs", None) or {}).items():
@@ -161,7 +158,7 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
     if not isinstance(ckpt, Checkpoint) or getattr(ckpt, "format", None) != FORMAT:
         raise CaseError(f"resume {str(path)!r}: {file} is not a checkpoint of this sealehl "
                         f"version ({__version__}, checkpoint format {FORMAT})")
-    check_inputs(ckpt, str(path))
+    check_input_files(ckpt, str(path))
     return ckpt
 
 

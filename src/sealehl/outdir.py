@@ -12,6 +12,7 @@ when the run ends.
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -19,6 +20,59 @@ from .errors import CaseError
 
 #: The lock file of a run inside its output folder (not an output).
 LOCK_FILE = ".sealehl.lock"
+
+#: Prefix of the temporary folders (and probe files) in an output folder: ``.sealehl-<pid>-``.
+TEMP_PREFIX = ".sealehl-"
+
+
+def _pid_alive(pid: int) -> bool:
+    if os.name != "posix":  # (os.kill(pid, 0) would signal it there): keep its folder
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):  # someone else's live process (or no way to tell)
+        return True
+    return True
+
+
+def remove_stale_temp(out_dir: str | Path) -> list[Path]:
+    """Remove the temporary folders of dead writers from ``out_dir``: ``.sealehl-<pid>-*``
+    whose process is gone (a run killed while writing), and those without a process id (from
+    sealehl versions before it was added). Returns what was removed."""
+    removed = []
+    try:
+        entries = list(Path(out_dir).glob(TEMP_PREFIX + "*"))
+    except OSError:
+        return removed
+    for path in entries:
+        pid = path.name[len(TEMP_PREFIX):].split("-", 1)[0]
+        if pid.isdigit() and _pid_alive(int(pid)):
+            continue
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path, ignore_errors=True)
+        else:
+            path.unlink(missing_ok=True)
+        removed.append(path)
+    return removed
+
+
+def os_reason(exc: BaseException) -> str:
+    """The short reason of an error from writing a file ("No space left on device"), also for
+    h5py's long messages that carry only an ``errno = 28`` inside."""
+    import re
+
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    code = getattr(exc, "errno", None)
+    if not code:
+        found = re.search(r"errno = (\d+)", str(exc))
+        code = int(found.group(1)) if found else None
+    if code:
+        return os.strerror(code)
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else ''}".strip()
 
 
 def check_output_folder(path: str | Path, option: str | None = None, *,
@@ -49,15 +103,10 @@ def check_output_folder(path: str | Path, option: str | None = None, *,
     created: list[Path] = []
     probe = None
     try:
-        missing = []
-        q = p.absolute()
-        while not q.exists() and q != q.parent:
-            missing.append(q)
-            q = q.parent
-        for folder in reversed(missing):
+        for folder in reversed(_missing_folders(p)):
             folder.mkdir()
-            created.append(folder)
-        fd, probe = tempfile.mkstemp(prefix=f".sealehl-{os.getpid()}-probe-", suffix=".nc",
+            created.insert(0, folder)
+        fd, probe = tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-probe-", suffix=".nc",
                                      dir=p)
         os.close(fd)
         if netcdf:
@@ -66,7 +115,7 @@ def check_output_folder(path: str | Path, option: str | None = None, *,
 
             xr.Dataset({"probe": ("x", np.zeros(1))}).to_netcdf(probe, engine="h5netcdf")
     except OSError as exc:
-        raise CaseError(f"{label}: cannot write there ({_reason(exc)})") from None
+        raise CaseError(f"{label}: cannot write there ({os_reason(exc)})") from None
     except Exception as exc:  # noqa: BLE001  (a broken backend: h5py without its library, ...)
         raise CaseError(f"{label}: results.nc cannot be written by the NetCDF backend "
                         f"({type(exc).__name__}: {exc})") from None
@@ -76,18 +125,22 @@ def check_output_folder(path: str | Path, option: str | None = None, *,
                 os.unlink(probe)
             except OSError:
                 pass
-        for folder in reversed(created):
-            try:
-                folder.rmdir()
-            except OSError:
-                pass
+        _remove_empty(created)
     return p
 
 
-def _reason(exc: BaseException) -> str:
-    from .results import os_reason
+def _missing_folders(folder: Path) -> list[Path]:
+    """``folder`` and those of its parents that do not exist, deepest first."""
+    return [q for q in (folder.absolute(), *folder.absolute().parents) if not q.exists()]
 
-    return os_reason(exc)
+
+def _remove_empty(folders: list[Path]) -> None:
+    """Remove ``folders`` (deepest first) while they are empty."""
+    for folder in folders:
+        try:
+            folder.rmdir()
+        except OSError:
+            break
 
 
 class OutputLock:
@@ -111,9 +164,8 @@ class OutputLock:
         except ImportError:  # (not on every platform: no lock)
             return self
         if not self.folder.is_dir():
-            missing = [self.folder, *(p for p in self.folder.parents if not p.exists())]
+            self._created = _missing_folders(self.folder)  # (removed when still empty)
             self.folder.mkdir(parents=True, exist_ok=True)
-            self._created = missing  # (deepest first: removed in this order when still empty)
         while True:
             fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
             try:
@@ -150,9 +202,5 @@ class OutputLock:
         self._remove_created()
 
     def _remove_created(self) -> None:
-        for folder in self._created or ():
-            try:
-                folder.rmdir()  # (only if empty)
-            except OSError:
-                break
+        _remove_empty(self._created)
         self._created = []

@@ -31,8 +31,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from . import outdir
 from ._version import __version__
 from .errors import SimulationError
+from .outdir import TEMP_PREFIX, remove_stale_temp
 from .provenance import provenance
 
 #: Units and descriptions of every recorded variable (SI).
@@ -211,60 +213,6 @@ def write_timeseries_csv(ds: xr.Dataset, path: Path) -> None:
     np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.10g")
 
 
-#: Prefix of the temporary folders (and probe files) in an output folder: ``.sealehl-<pid>-``.
-TEMP_PREFIX = ".sealehl-"
-
-
-def _pid_alive(pid: int) -> bool:
-    if os.name != "posix":  # (os.kill(pid, 0) would signal it there): keep its folder
-        return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except (PermissionError, OSError):  # someone else's live process (or no way to tell)
-        return True
-    return True
-
-
-def remove_stale_temp(out_dir: str | Path) -> list[Path]:
-    """Remove the temporary folders of dead writers from ``out_dir``: ``.sealehl-<pid>-*``
-    whose process is gone (a run killed while writing), and those without a process id (from
-    sealehl versions before it was added). Returns what was removed."""
-    removed = []
-    try:
-        entries = list(Path(out_dir).glob(TEMP_PREFIX + "*"))
-    except OSError:
-        return removed
-    for path in entries:
-        pid = path.name[len(TEMP_PREFIX):].split("-", 1)[0]
-        if pid.isdigit() and _pid_alive(int(pid)):
-            continue
-        if path.is_dir() and not path.is_symlink():
-            shutil.rmtree(path, ignore_errors=True)
-        else:
-            path.unlink(missing_ok=True)
-        removed.append(path)
-    return removed
-
-
-def os_reason(exc: BaseException) -> str:
-    """The short reason of an error from writing a file ("No space left on device"), also for
-    h5py's long messages that carry only an ``errno = 28`` inside."""
-    import re
-
-    if isinstance(exc, OSError) and exc.strerror:
-        return exc.strerror
-    code = getattr(exc, "errno", None)
-    if not code:
-        found = re.search(r"errno = (\d+)", str(exc))
-        code = int(found.group(1)) if found else None
-    if code:
-        return os.strerror(code)
-    text = str(exc).strip().splitlines()
-    return f"{type(exc).__name__}: {text[0] if text else ''}".strip()
-
-
 def check_output_folder(out_dir: str | Path, option: str | None = None, *,
                         netcdf: bool = True) -> Path:
     """Make sure the outputs can be written into ``out_dir`` before a run starts: the NetCDF
@@ -272,9 +220,7 @@ def check_output_folder(out_dir: str | Path, option: str | None = None, *,
     folders are created for the probe and removed again). Raises
     :class:`~sealehl.errors.CaseError` naming the folder and why. The one check of every
     subcommand's output folder: :func:`sealehl.outdir.check_output_folder`."""
-    from .outdir import check_output_folder as check
-
-    return check(out_dir, option, netcdf=netcdf)
+    return outdir.check_output_folder(out_dir, option, netcdf=netcdf)
 
 
 def write_results(ds: xr.Dataset, out_dir: str | Path, *, plots: bool = True,

@@ -16,20 +16,14 @@ import xarray as xr
 
 from .build import build_model, check_inputs
 from .case import Case, case_to_toml, load_case
+from .checkpoint import FILE as CHECKPOINT_FILE
 from .checkpoint import FOLDER as CHECKPOINT_FOLDER
 from .checkpoint import STATIONARY as STATIONARY_FOLDER
 from .checkpoint import Checkpoint, Checkpointer, output_folder_of, read_checkpoint
 from .errors import CaseError, OutputError, RunInterrupted, SimulationError
 from .interrupts import INTERRUPTS, interrupt_message, interrupted_error
-from .outdir import OutputLock
-from .results import (
-    Recorder,
-    check_output_folder,
-    frame_times,
-    os_reason,
-    remove_stale_temp,
-    write_results,
-)
+from .outdir import OutputLock, os_reason, remove_stale_temp
+from .results import Recorder, check_output_folder, frame_times, write_results
 from .solver.stepping import StepControl, StepInfo, run_steps
 from .stationary import StationaryProcess, stationary_variant
 
@@ -81,7 +75,6 @@ def simulate(
     fields: list | None = None,
     checkpoint: str | Path | Checkpointer | None = None,
     resume: str | Path | Checkpoint | None = None,
-    _model=None,
 ) -> xr.Dataset:
     """Run a case and return its results Dataset (DESIGN.md §7 variable names, SI units).
 
@@ -128,8 +121,7 @@ def simulate(
         saver = Checkpointer(checkpoint, case_to_toml(case, files_from=Path.cwd()),
                              case.output.checkpoint_interval)
     finished = ckpt is not None and ckpt.finished  # only the outputs were left to write
-    # (_model: the case's model, built already by run, which checks the input before the run)
-    model = None if finished else _model if _model is not None else build_model(case)
+    model = None if finished else build_model(case)
     frames = frame_times(case.end_time, case.output.frames)
     recorder = Recorder(model, case.output.snapshots, frames)
     start = None
@@ -251,10 +243,9 @@ def run(
     # the run created: its checkpoint folder, and the folder if the run made it)
     if ckpt is None or not ckpt.finished:
         check_inputs(case)
-    model = None
     out = check_output_folder(out_dir)  # CaseError naming the folder; leaves nothing behind
     with OutputLock(out):  # (CaseError: in use by another run)
-        return _run_locked(case, out, ckpt, model, restart=restart, progress=progress,
+        return _run_locked(case, out, ckpt, restart=restart, progress=progress,
                            plots=plots, hooks=hooks)
 
 
@@ -264,9 +255,9 @@ def _unfinished_run(out: Path, folder: Path, restart: bool) -> None:
     import json
     import shutil
 
-    from .checkpoint import FILE, STEPPING
+    from .checkpoint import STEPPING
 
-    if (folder / FILE).is_file() and not restart:
+    if (folder / CHECKPOINT_FILE).is_file() and not restart:
         try:
             info = json.loads((folder / "checkpoint.json").read_text())
         except (OSError, ValueError):
@@ -282,15 +273,13 @@ def _unfinished_run(out: Path, folder: Path, restart: bool) -> None:
     shutil.rmtree(folder, ignore_errors=True)
 
 
-def _run_locked(case: Case, out: Path, ckpt, model, *, restart: bool, progress: bool,
+def _run_locked(case: Case, out: Path, ckpt, *, restart: bool, progress: bool,
                 plots: bool | None, hooks) -> xr.Dataset:
     """:func:`run` once the input is checked and the output folder locked."""
-    from .checkpoint import FILE
-
     folder = out / CHECKPOINT_FOLDER
     if ckpt is None:
         _unfinished_run(out, folder, restart)
-    elif not (folder / FILE).is_file():  # (resumed by another run meanwhile)
+    elif not (folder / CHECKPOINT_FILE).is_file():  # (resumed by another run meanwhile)
         raise CaseError(f"resume {str(out)!r}: no checkpoint there any more; another run "
                         "finished it meanwhile")
     remove_stale_temp(out)  # temporary folders of writers killed before they removed theirs
@@ -311,7 +300,7 @@ def _run_locked(case: Case, out: Path, ckpt, model, *, restart: bool, progress: 
                        if progress else None)
                 try:
                     ds = simulate(None if ckpt else case, hooks=[*hooks, bar] if bar else hooks,
-                                  fields=fields, checkpoint=saver, resume=ckpt, _model=model)
+                                  fields=fields, checkpoint=saver, resume=ckpt)
                     if job:
                         stationary = job.result(wait=bar.refresh if bar else None)
                 except KeyboardInterrupt as exc:
@@ -386,7 +375,7 @@ def _output_error(exc: Exception, out: Path, saver: Checkpointer) -> OutputError
     try:
         kept = saver.save() is not None
     except Exception:  # noqa: BLE001  (the disk is full for it too: an earlier one may be there)
-        kept = (saver.folder / "checkpoint.pkl").is_file()
+        kept = (saver.folder / CHECKPOINT_FILE).is_file()
     if kept:
         return OutputError(f"cannot write the results to {out}/ ({reason}); the run is kept in "
                            f"{saver.folder}/: write them with: sealehl run --resume {out}")
@@ -397,7 +386,7 @@ def _output_error(exc: Exception, out: Path, saver: Checkpointer) -> OutputError
 def _save_interrupted(ds, stationary, out: Path, saver: Checkpointer, fields: list,
                       plots: bool) -> None:
     """After Ctrl-C: write the steps so far (marked interrupted) and raise RunInterrupted."""
-    kept = (saver.folder / "checkpoint.pkl").is_file()
+    kept = (saver.folder / CHECKPOINT_FILE).is_file()
     if ds is None or ds.sizes.get("time", 0) == 0:
         if not kept:
             saver.discard()
