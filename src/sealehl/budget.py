@@ -14,7 +14,7 @@ region at distance r from the band a stadium of perimeter 2 L_f + pi r,
     N ~ L_f / l_c * layers + integral (2 L_f + pi r) / h(r)^2 dr,
 
 up to the r where the stadium's area reaches A. It is an estimate (within a factor ~2 of gmsh's
-count on the bundled meshes, tests/test_budget.py), good enough to tell 10^3 from 10^7.
+count on the bundled meshes, tests/unit/case/test_budget.py), good enough to tell 10^3 from 10^7.
 
 Memory follows the cells (:data:`MEMORY_PER_CELL`, measured): a mesh that would need more than
 80 % of the machine's memory is refused even below ``solver.max_cells`` (1e5 cells is ~6.8 GB).

@@ -5,7 +5,7 @@ solution (tamaas 2.9.0, Polonsky–Keer) on periodic self-affine surfaces made b
 :func:`sealehl.contact.psd.synthesize_surface`; :func:`compute_bem_reference` regenerates it
 (``python -m sealehl.validation.contact``, needs the ``test`` extra). The cases here compare
 against the stored numbers, so ``sealehl validate`` does not need tamaas;
-``tests/test_contact_bem.py`` re-solves a smaller surface with tamaas live.
+``tests/verification/test_contact_bem.py`` re-solves a smaller surface with tamaas live.
 
 Persson is evaluated with the spectrum computed back from the very surface that BEM solved
 (azimuthal average of its Fourier modes), which removes the sample-to-sample scatter of the

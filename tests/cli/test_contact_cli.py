@@ -148,7 +148,7 @@ def test_example_case_runs(tmp_path):
 
     from sealehl.case import load_case
 
-    example = Path(__file__).resolve().parents[1] / "examples" / "contact" / "rig_contact.toml"
+    example = Path(__file__).resolve().parents[2] / "examples" / "contact" / "rig_contact.toml"
     res = CliRunner().invoke(app, ["contact", str(example), "-o", str(tmp_path / "ex"),
                                    "--no-plots"])
     assert res.exit_code == 0, res.output

@@ -17,7 +17,7 @@ from sealehl.errors import CaseError
 from sealehl.materials import Hyperelastic, Viscoelastic, from_case, small_strain_moduli
 from sealehl.materials.viscoelastic import wlf_shift
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "materials"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "materials"
 runner = CliRunner()
 
 

@@ -1,4 +1,4 @@
-"""Invariants every seal mesh must satisfy (shared by the tests/test_geometry_*.py files)."""
+"""Invariants every seal mesh must satisfy (shared by the geometry tests)."""
 
 from __future__ import annotations
 

@@ -11,7 +11,7 @@ terminal summary line of each fuzz test.
 
 ``build_model`` meshes with gmsh: it is only called for cases whose sizes are sane (lengths up
 to 0.1 m and at most a few hundred elements across, see :func:`_cheap`); absurd-but-valid sizes
-are refused by the work-size guard (sealehl.budget), tested in tests/test_budget.py.
+are refused by the work-size guard (sealehl.budget), tested in tests/unit/case/test_budget.py.
 """
 
 from __future__ import annotations

@@ -622,7 +622,7 @@ def test_msh_fuzz_baseline_reads(tmp_path):
     assert _msh(tmp_path, _msh_bytes(), "m.csv") == "ok"
 
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "materials"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples" / "materials"
 
 
 def _run_cli(argv: list[str]) -> tuple[int, str, str]:

@@ -303,9 +303,9 @@ def test_journal_wedge_runs_a_sine_motion(tmp_path):
     assert ds["normal_force_fluid"].values[i] > 0.0
 
 
-def test_docs_motion_examples_are_valid(tmp_path, monkeypatch):
+def test_docs_motion_examples_are_valid(tmp_path, monkeypatch, repo):
     # every [motion] example in docs/case-file.md loads; the end times its comments state hold
-    doc = (Path(__file__).parents[1] / "docs" / "case-file.md").read_text(encoding="utf-8")
+    doc = (repo / "docs" / "case-file.md").read_text(encoding="utf-8")
     section = doc.split("## `[motion]`", 1)[1].split("\n## ", 1)[0]
     block = section.split("```toml\n", 1)[1].split("```", 1)[0]
     examples = ["[motion]" + text for text in block.split("[motion]")[1:]]

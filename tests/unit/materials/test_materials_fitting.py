@@ -29,7 +29,7 @@ from sealehl.materials.library import (
 )
 
 PAPER = {"C10": -0.0416e6, "C01": 1.62e6, "D1": 0.0257e-6}
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "materials"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples" / "materials"
 
 
 def _synthetic(name, params, compressible, noise=0.0, seed=1):
