@@ -2,7 +2,7 @@
 
     python benchmarks/bench_budget.py
 
-`sealehl.budget.estimate_work` must tell 1e3 from 1e7 cells before anything is meshed; this
+`sealehl.build.budget.estimate_work` must tell 1e3 from 1e7 cells before anything is meshed; this
 prints its ratio to the real count for the bundled geometries (docs/performance.md).
 """
 
@@ -11,8 +11,8 @@ from __future__ import annotations
 import time
 
 import sealehl
-from sealehl.budget import estimate_work
 from sealehl.build import mesh_for_case
+from sealehl.build.budget import estimate_work
 
 LIP = ('geometry={kind="lip", points=[["-2 mm", "0.6 mm"], ["0 mm", "0 mm"], ["1 mm", "0.5 mm"],'
        ' ["2 mm", "1 mm"], ["2 mm", "3 mm"], ["-2 mm", "3 mm"]], film_segment=[0, 2], '

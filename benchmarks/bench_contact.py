@@ -13,9 +13,9 @@ import numpy as np
 from _timing import median_time
 
 from sealehl._jax import jax, jnp
+from sealehl.build.contact import contact_table_for_case, ground_steel_psd
 from sealehl.case import case_from_dict
 from sealehl.contact import persson
-from sealehl.contact.from_case import contact_table_for_case, ground_steel_psd
 
 
 def main() -> None:

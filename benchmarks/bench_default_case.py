@@ -47,7 +47,7 @@ def stages() -> None:
         model.initial_state = lambda s=state: s
         steps = its = 0
         t3 = time.perf_counter()
-        for info in run_steps(model, case.end_time, StepControl(c.dt_initial, c.dt_max,
+        for info in run_steps(model, model.motion.end_time, StepControl(c.dt_initial, c.dt_max,
                                                                   c.dt_min), model.motion.kinks):
             steps += 1
             its += info.iterations

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from sealehl.geometry import oring_mesh, read_msh, rectangle_mesh, write_msh
-from sealehl.vtu import VTUSeries, stress_cell_data
+from sealehl.io.vtu import VTUSeries, stress_cell_data
 
 
 def median_time(fn, repeats: int) -> tuple[float, object]:

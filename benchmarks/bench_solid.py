@@ -22,13 +22,13 @@ import scipy.sparse.linalg as spla
 
 from sealehl._jax import jnp
 from sealehl.geometry.oring import oring_mesh
+from sealehl.interface import RigidContact, RigidRod, default_hard_wall
 from sealehl.materials.hyperelastic import make_hyperelastic
 from sealehl.solid.holder import DofMap, Holder
 from sealehl.solid.kinematics import det3
-from sealehl.solid.linear import SparseLU, pardiso_available
 from sealehl.solid.model import SolidModel
-from sealehl.solid.rigid_contact import RigidContact, RigidRod, default_hard_wall
 from sealehl.solid.system import SolidSystem
+from sealehl.solver.linear import SparseLU, pardiso_available
 
 C10, C01, D1 = -0.0416e6, 1.62e6, 0.0257e-6
 

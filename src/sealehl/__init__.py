@@ -31,11 +31,11 @@ _LAZY = {
     "resume": "sealehl.simulation",
     "build_model": "sealehl.build",
     "stationary_variant": "sealehl.stationary",
-    "load_results": "sealehl.results",
+    "load_results": "sealehl.io.netcdf",
     "validate": "sealehl.validation",
     "contact_curves": "sealehl.contact",
-    "contact_table_for_case": "sealehl.contact.from_case",
-    "write_contact_files": "sealehl.contact.from_case",
+    "contact_table_for_case": "sealehl.build.contact",
+    "write_contact_files": "sealehl.cli.contact",
 }
 
 __all__ = [

@@ -4,7 +4,7 @@ A run into ``out/`` keeps its checkpoint in ``out/.checkpoint/``:
 
 - ``checkpoint.pkl`` — one pickle (:class:`Checkpoint`): the case (its TOML text,
   :func:`~sealehl.case.case_to_toml`), the model state of the last accepted step (for the seal
-  model the whole :class:`~sealehl.coupled.SealState`: solid unknowns, velocities and
+  model the whole :class:`~sealehl.models.seal.SealState`: solid unknowns, velocities and
   accelerations, the rubber's history variables, the friction (stick) state, film pressure and
   fluid fraction, the film-node positions, the mean seal velocity), the stepper's position
   (:class:`~sealehl.solver.stepping.StepperState`: time, proposed step, step index, attempts,
@@ -34,11 +34,13 @@ import os
 import pickle
 import shutil
 import time
+import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ._version import __version__
+from .case import FILE_FIELDS, case_from_dict
 from .errors import CaseError
 
 #: The checkpoint folder inside an output folder.
@@ -77,20 +79,12 @@ class Checkpoint:
 
     def case(self):
         """The case, from its TOML text."""
-        import tomllib
-
-        from .case import case_from_dict
-
         return case_from_dict(tomllib.loads(self.case_toml), source="checkpoint")
 
 
 def input_digests(case_toml: str) -> dict:
     """The SHA-256 of each input file a case (TOML text, file names absolute) names:
     ``{"motion.file": (path, hexdigest), ...}`` (a file that cannot be read: digest None)."""
-    import tomllib
-
-    from .case import FILE_FIELDS
-
     data = tomllib.loads(case_toml)
     found = {}
     for section, key in FILE_FIELDS:

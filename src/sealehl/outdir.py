@@ -15,6 +15,7 @@ import os
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Protocol
 
 from .errors import CaseError
 
@@ -75,15 +76,28 @@ def os_reason(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text[0] if text else ''}".strip()
 
 
+class FileProbe(Protocol):
+    """A writer's probe of a folder (e.g. :data:`sealehl.io.netcdf.PROBE`)."""
+
+    #: what cannot be done when :meth:`write` raises (not an OSError)
+    failure: str
+
+    def missing(self) -> str | None:
+        """Why the writer cannot be used at all (None: it can)."""
+
+    def write(self, path: str) -> None:
+        """Write a small file of the writer's kind at ``path``."""
+
+
 def check_output_folder(path: str | Path, option: str | None = None, *,
-                        netcdf: bool = False) -> Path:
+                        probe: FileProbe | None = None) -> Path:
     """Raise :class:`CaseError` unless ``path`` is (or can be created as) a folder files can be
     written in; return it as a Path.
 
     ``option`` names it in messages (``"-o/--out"``; default ``output folder``). Probes by
-    creating the missing folders and a temporary file, then removes both again. With
-    ``netcdf``, the NetCDF backend (h5netcdf on h5py) must be importable and the probe is a
-    small NetCDF file written by it."""
+    creating the missing folders and a temporary file, then removes both again. With a
+    ``probe`` (a writer: :func:`sealehl.io.netcdf.check_output_folder`), the writer must be
+    usable and the temporary file is written by it."""
     name = os.fspath(path) if isinstance(path, os.PathLike) else path
     label = f"{option or 'output folder'} {str(name)!r}"
     if not isinstance(name, str) or name == "":
@@ -93,36 +107,29 @@ def check_output_folder(path: str | Path, option: str | None = None, *,
     p = Path(name)
     if p.exists() and not p.is_dir():
         raise CaseError(f"{label}: exists and is not a folder")
-    if netcdf:
-        try:
-            import h5netcdf  # noqa: F401
-            import h5py  # noqa: F401
-        except ImportError as exc:
-            raise CaseError(f"{label}: results.nc cannot be written, the NetCDF backend is "
-                            f"missing ({exc}); install it with: pip install h5netcdf h5py") from None
+    missing = probe.missing() if probe is not None else None
+    if missing:
+        raise CaseError(f"{label}: {missing}")
     created: list[Path] = []
-    probe = None
+    scratch = None
     try:
         for folder in reversed(_missing_folders(p)):
             folder.mkdir()
             created.insert(0, folder)
-        fd, probe = tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-probe-", suffix=".nc",
+        fd, scratch = tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-probe-", suffix=".nc",
                                      dir=p)
         os.close(fd)
-        if netcdf:
-            import numpy as np
-            import xarray as xr
-
-            xr.Dataset({"probe": ("x", np.zeros(1))}).to_netcdf(probe, engine="h5netcdf")
+        if probe is not None:
+            probe.write(scratch)
     except OSError as exc:
         raise CaseError(f"{label}: cannot write there ({os_reason(exc)})") from None
     except Exception as exc:  # noqa: BLE001  (a broken backend: h5py without its library, ...)
-        raise CaseError(f"{label}: results.nc cannot be written by the NetCDF backend "
-                        f"({type(exc).__name__}: {exc})") from None
+        what = probe.failure if probe is not None else "cannot write there"
+        raise CaseError(f"{label}: {what} ({type(exc).__name__}: {exc})") from None
     finally:
-        if probe is not None:
+        if scratch is not None:
             try:
-                os.unlink(probe)
+                os.unlink(scratch)
             except OSError:
                 pass
         _remove_empty(created)

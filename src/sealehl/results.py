@@ -1,12 +1,13 @@
-"""From accepted steps to a self-describing xarray Dataset, and the writers for it.
+"""From accepted steps to a self-describing xarray Dataset: the :class:`Recorder`.
 
 The :class:`Recorder` is a consumer of the stepper's records; it asks the model for its
 scalar outputs every step and for its profiles along the film nodes at snapshot times and at
-animation frame times. :func:`write_results` puts ``results.nc``, ``timeseries.csv`` and the
-plots in a folder, atomically: everything is written into a temporary folder beside it first,
-then moved. :func:`load_results` reads ``results.nc`` back.
+animation frame times. The writers of the Dataset are in :mod:`sealehl.io`
+(:func:`~sealehl.io.results_folder.write_results`; ``results.nc`` read back by
+:func:`~sealehl.io.netcdf.load_results`), its figures in :mod:`sealehl.plots`.
 
-The Dataset (every variable in SI, its unit in ``attrs["units"]``; see :data:`VARIABLES`):
+The Dataset (every variable in SI, its unit in ``attrs["units"]``; the table of variables is
+:data:`sealehl.output_variables.VARIABLES`):
 
 - over ``time`` (every accepted step): the scalars, e.g. ``friction_force``, ``rod_velocity``;
 - over ``snapshot`` (``[output] snapshots``) and ``(snapshot, node)``: ``snapshot_time`` and
@@ -23,62 +24,13 @@ velocity, no dh/dt); it is stored as the NetCDF group ``stationary`` of the same
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
-from pathlib import Path
-
 import numpy as np
 import xarray as xr
 
-from . import outdir
 from ._version import __version__
 from .errors import SimulationError
-from .outdir import TEMP_PREFIX, remove_stale_temp
+from .output_variables import FRAME_PREFIX, VARIABLES
 from .provenance import provenance
-
-#: Units and descriptions of every recorded variable (SI).
-VARIABLES: dict[str, tuple[str, str]] = {
-    "rod_velocity": ("m/s", "rod surface velocity along +x at the end of the step"),
-    "seal_velocity": ("m/s", "mean x-velocity of the contact nodes over the step (Eq. 15)"),
-    "relative_velocity": ("m/s", "rod minus seal velocity, both means over the step (may "
-                          + "exceed rod_velocity while accelerating)"),
-    "holder_displacement": ("m", "displacement of the rigid holder normal to the rod (y)"),
-    "friction_force": ("N", "tangential force of the rod on the seal along +x (solid + fluid)"),
-    "friction_force_solid": ("N", "solid (asperity) part of the friction force"),
-    "friction_force_fluid": ("N", "fluid shear part of the friction force"),
-    "normal_force_solid": ("N", "normal force carried by asperity contact"),
-    "normal_force_fluid": ("N", "normal force carried by the film pressure (gauge)"),
-    "inertia_force_normal": ("N", "the seal's inertia force normal to the rod (y); solid + "
-                             + "fluid - inertia = the holder load"),
-    "min_film_thickness": ("m", "smallest gap over the film zone"),
-    "flow_rate": ("m^3/s", "lubricant flow through the outlet (x-max) edge, along +x"),
-    "flow_rate_inlet": ("m^3/s", "lubricant flow through the inlet (x-min) edge, along +x"),
-    "stored_volume": ("m^3", "lubricant volume held in the film zone"),
-    "time_step": ("s", "size of the step that ended at this time"),
-    "newton_iterations": ("1", "Newton iterations of that step"),
-    "snapshot_time": ("s", "time of the snapshot"),
-    "x": ("m", "x-position of the film node"),
-    "film_thickness": ("m", "gap between seal and rod"),
-    "fluid_pressure": ("Pa", "film pressure (gauge)"),
-    "solid_pressure": ("Pa", "nominal asperity contact pressure"),
-    "fluid_shear": ("Pa", "fluid shear stress on the seal along +x"),
-    "solid_shear": ("Pa", "solid shear stress on the seal along +x"),
-    "contact_area_ratio": ("1", "real over nominal contact area A/A0"),
-    "fluid_fraction": ("1", "fraction of the gap filled with liquid (theta)"),
-    "frame_time": ("s", "time of the animation frame"),
-}
-
-#: The profile variables (over ``node``) among :data:`VARIABLES`.
-PROFILE_VARIABLES = ("x", "film_thickness", "fluid_pressure", "solid_pressure", "fluid_shear",
-                     "solid_shear", "contact_area_ratio", "fluid_fraction")
-#: Prefix of the profile variables recorded at animation frames (``frame_fluid_pressure``, ...).
-FRAME_PREFIX = "frame_"
-VARIABLES.update({FRAME_PREFIX + k: (VARIABLES[k][0], VARIABLES[k][1] + " (animation frame)")
-                  for k in PROFILE_VARIABLES})
-
-#: The NetCDF group of ``results.nc`` that holds the stationary comparison run.
-STATIONARY_GROUP = "stationary"
 
 CITATIONS = [
     "sealehl: transient EHL simulation of translational hydraulic seals, version " + __version__,
@@ -193,7 +145,8 @@ class Recorder:
         ds = xr.Dataset(data_vars, coords=coords)
         for name in ds.variables:
             if name in VARIABLES:
-                ds[name].attrs["units"], ds[name].attrs["long_name"] = VARIABLES[name]
+                var = VARIABLES[name]
+                ds[name].attrs["units"], ds[name].attrs["long_name"] = var.units, var.long_name
         ds["time"].attrs.update(units="s", long_name="simulated time")
         ds.attrs.update(
             {"title": "sealehl results", "sealehl_version": __version__,
@@ -201,82 +154,3 @@ class Recorder:
         )
         ds.attrs.update(attrs or {})
         return ds
-
-
-def write_timeseries_csv(ds: xr.Dataset, path: Path) -> None:
-    """Write every variable over ``time`` as CSV columns named ``name_unit``."""
-    cols = ["time"] + [v for v in ds.data_vars if ds[v].dims == ("time",)]
-    header = ",".join(
-        f"{c}_{ds[c].attrs.get('units', '1').replace('^', '').replace('/', '_per_')}" for c in cols
-    )
-    table = np.column_stack([ds[c].values.astype(float) for c in cols])
-    np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.10g")
-
-
-def check_output_folder(out_dir: str | Path, option: str | None = None, *,
-                        netcdf: bool = True) -> Path:
-    """Make sure the outputs can be written into ``out_dir`` before a run starts: the NetCDF
-    backend (h5netcdf on h5py) is there and writes a small file into the folder (missing
-    folders are created for the probe and removed again). Raises
-    :class:`~sealehl.errors.CaseError` naming the folder and why. The one check of every
-    subcommand's output folder: :func:`sealehl.outdir.check_output_folder`."""
-    return outdir.check_output_folder(out_dir, option, netcdf=netcdf)
-
-
-def write_results(ds: xr.Dataset, out_dir: str | Path, *, plots: bool = True,
-                  extra=None, stationary: xr.Dataset | None = None) -> list[Path]:
-    """Write ``results.nc``, ``timeseries.csv`` and (optionally) plots into ``out_dir``.
-
-    ``stationary`` (optional) is the stationary comparison run, a Dataset of the same layout:
-    it goes into the group ``stationary`` of ``results.nc`` (read both back with
-    :func:`load_results`), into ``timeseries_stationary.csv``, and dashed into the plots.
-    Files are written into a temporary folder in the same parent and moved into place only
-    when all are complete (each by a rename), so a failure or a kill never leaves
-    half-written files in ``out_dir``; the temporary folder of a writer that was killed
-    (``.sealehl-<pid>-*``) is removed by the next write into the folder.
-    ``extra(folder)`` may write more (e.g. the VTU series) into the temporary folder.
-    Returns the paths written.
-    """
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    remove_stale_temp(out_dir)  # of writers killed before they could remove theirs
-    tmp = Path(tempfile.mkdtemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-", dir=out_dir))
-    try:
-        ds.to_netcdf(tmp / "results.nc", engine="h5netcdf")
-        write_timeseries_csv(ds, tmp / "timeseries.csv")
-        if stationary is not None:
-            stationary.to_netcdf(tmp / "results.nc", engine="h5netcdf", mode="a",
-                                 group=STATIONARY_GROUP)
-            write_timeseries_csv(stationary, tmp / "timeseries_stationary.csv")
-        if plots:
-            from . import plots as plotting
-
-            plotting.standard_plots(ds, tmp, stationary=stationary)
-        if extra is not None:
-            extra(tmp)
-        written = []
-        for f in sorted(tmp.iterdir()):
-            target = out_dir / f.name
-            if f.is_dir() and target.is_dir():
-                shutil.rmtree(target)
-            os.replace(f, target)
-            written.append(target)
-        return written
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
-def load_results(path: str | Path) -> tuple[xr.Dataset, xr.Dataset | None]:
-    """Read a ``results.nc`` (or the folder holding it): the run's Dataset and the
-    stationary comparison run's (None when the file has no ``stationary`` group)."""
-    import h5netcdf
-
-    path = Path(path)
-    if path.is_dir():
-        path = path / "results.nc"
-    ds = xr.load_dataset(path, engine="h5netcdf")
-    with h5netcdf.File(path, "r") as f:
-        has_stationary = STATIONARY_GROUP in f.groups
-    stationary = (xr.load_dataset(path, engine="h5netcdf", group=STATIONARY_GROUP)
-                  if has_stationary else None)
-    return ds, stationary

@@ -3,67 +3,37 @@
 :func:`~sealehl.build.build_model` turns case sections into model objects; :func:`simulate`
 steps the model and returns the results; :func:`run` also writes them (with the stationary
 comparison in a child process, :mod:`sealehl.stationary`; checkpoints, :mod:`sealehl.checkpoint`;
-Ctrl-C and SIGTERM, :mod:`sealehl.interrupts`); :func:`resume` continues an unfinished run.
+Ctrl-C and SIGTERM, :mod:`sealehl.interrupts`; the writers, :mod:`sealehl.io`; the progress
+bar, :mod:`sealehl.progress`); :func:`resume` continues an unfinished run.
 """
 
 from __future__ import annotations
 
 import contextlib
+import json
+import shutil
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import xarray as xr
 
 from .build import build_model, check_inputs
+from .build.motion import end_time
 from .case import Case, case_to_toml, load_case
 from .checkpoint import FILE as CHECKPOINT_FILE
 from .checkpoint import FOLDER as CHECKPOINT_FOLDER
 from .checkpoint import STATIONARY as STATIONARY_FOLDER
-from .checkpoint import Checkpoint, Checkpointer, output_folder_of, read_checkpoint
+from .checkpoint import STEPPING, Checkpoint, Checkpointer, output_folder_of, read_checkpoint
 from .errors import CaseError, OutputError, RunInterrupted, SimulationError
 from .interrupts import INTERRUPTS, interrupt_message, interrupted_error
+from .io.netcdf import check_output_folder
+from .io.results_folder import write_results
+from .io.vtu import VTUSeries, stress_cell_data
 from .outdir import OutputLock, os_reason, remove_stale_temp
-from .results import Recorder, check_output_folder, frame_times, write_results
+from .progress import ProgressBar
+from .results import Recorder, frame_times
 from .solver.stepping import StepControl, StepInfo, run_steps
 from .stationary import StationaryProcess, stationary_variant
-
-
-class _ProgressBar:
-    """A rich progress bar of simulated time, step size and Newton iterations: a hook taking
-    each :class:`StepInfo` (None stops it). ``follow`` adds a row for a run in another process:
-    a callable returning its latest ``(time, dt, iterations)`` or None, read at each update."""
-
-    def __init__(self, t_end: float, follow: Callable[[], tuple | None] | None = None) -> None:
-        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
-        self._bar = Progress(
-            TextColumn("[bold]{task.description}"), BarColumn(),
-            TextColumn("t = {task.completed:.4g} s"), TextColumn("dt = {task.fields[dt]:.2e} s"),
-            TextColumn("Newton {task.fields[its]}"), TimeElapsedColumn(), transient=False,
-        )
-        self._task = self._bar.add_task("sealehl", total=t_end, dt=0.0, its=0)
-        self._follow = follow
-        self._other = (self._bar.add_task("stationary", total=t_end, dt=0.0, its=0)
-                       if follow is not None else None)
-        self._bar.start()
-
-    def __call__(self, info: StepInfo | None) -> None:
-        if info is None:
-            self.stop()
-            return
-        self._bar.update(self._task, completed=info.time, dt=info.dt, its=info.iterations)
-        self.refresh()
-
-    def refresh(self) -> None:
-        """Update the followed run's row."""
-        latest = self._follow() if self._follow is not None else None
-        if latest is not None:
-            t, dt, its = latest
-            self._bar.update(self._other, completed=t, dt=dt, its=its)
-
-    def stop(self) -> None:
-        self.refresh()
-        self._bar.stop()
 
 
 def simulate(
@@ -122,7 +92,8 @@ def simulate(
                              case.output.checkpoint_interval)
     finished = ckpt is not None and ckpt.finished  # only the outputs were left to write
     model = None if finished else build_model(case)
-    frames = frame_times(case.end_time, case.output.frames)
+    t_end = model.motion.end_time if model is not None else end_time(case)
+    frames = frame_times(t_end, case.output.frames)
     recorder = Recorder(model, case.output.snapshots, frames)
     start = None
     if ckpt is not None:
@@ -136,7 +107,7 @@ def simulate(
         data.append(lambda info: fields.append((info.time, model.fields(info.state)))
                     if recorder.is_snapshot(info) else None)
     consumers = list(hooks)
-    bar = _ProgressBar(case.end_time) if progress else None
+    bar = ProgressBar(t_end) if progress else None
     if bar:
         consumers.append(bar)
     if saver is not None:
@@ -150,7 +121,7 @@ def simulate(
     with INTERRUPTS:
         try:
             if not finished:
-                for info in run_steps(model, case.end_time, control, model.motion.kinks,
+                for info in run_steps(model, t_end, control, model.motion.kinks,
                                       case.output.snapshots, start=start):
                     with INTERRUPTS.held():
                         for consumer in data:
@@ -252,11 +223,6 @@ def run(
 def _unfinished_run(out: Path, folder: Path, restart: bool) -> None:
     """Before a new run into ``out``: refuse a folder that holds an unfinished run's
     checkpoint (unless ``restart``); remove what is left of an earlier run's checkpoint."""
-    import json
-    import shutil
-
-    from .checkpoint import STEPPING
-
     if (folder / CHECKPOINT_FILE).is_file() and not restart:
         try:
             info = json.loads((folder / "checkpoint.json").read_text())
@@ -296,7 +262,7 @@ def _run_locked(case: Case, out: Path, ckpt, *, restart: bool, progress: bool,
         try:
             with background as job:
                 # a row for each run (the child reports its steps through a file)
-                bar = (_ProgressBar(case.end_time, follow=job.progress if job else None)
+                bar = (ProgressBar(end_time(case), follow=job.progress if job else None)
                        if progress else None)
                 try:
                     ds = simulate(None if ckpt else case, hooks=[*hooks, bar] if bar else hooks,
@@ -359,8 +325,6 @@ def _write(ds, out: Path, fields: list, stationary, plots: bool) -> None:
     if fields:
 
         def extra(folder):
-            from .vtu import VTUSeries, stress_cell_data
-
             series = VTUSeries(folder / "vtu", fields[0][1]["mesh"])
             for t, f in fields:
                 series.write(t, f["u"], velocity=f["velocity"], film_data=f["film"],

@@ -2,27 +2,26 @@
 
 :func:`stationary_variant` is the comparison case; :class:`StationaryProcess` runs it in a second
 Python process (a second core; a separate interpreter, so user scripts without a ``__main__``
-guard are safe) that dies with its parent, and :func:`simulate_to_file` is the child's entry.
+guard are safe) that dies with its parent; the child's entry is
+:func:`sealehl.stationary_child.simulate_to_file`.
 """
 
 from __future__ import annotations
 
 import os
-import signal
-import threading
 from collections.abc import Callable
 from pathlib import Path
 
 import xarray as xr
 
 from .case import Case, case_to_toml
-from .errors import RunInterrupted
 from .interrupts import INTERRUPTS
-from .solver.stepping import StepInfo
+from .io.netcdf import read_dataset
 
 
 class StationaryProcess:
-    """:func:`simulate` of a case in a child Python process (a context manager).
+    """:func:`~sealehl.simulation.simulate` of a case in a child Python process (a context
+    manager).
 
     The case goes to the child as its TOML text (SI values) in ``folder`` (a sub-folder of the
     run's checkpoint folder; a temporary folder when None); the child keeps its progress, its
@@ -61,7 +60,7 @@ class StationaryProcess:
         # names not from a case file (case_from_dict, --set) are from the working directory:
         # made absolute, as the child reads its case from this folder
         (folder / "case.toml").write_text(case_to_toml(self.case, files_from=Path.cwd()))
-        code = ("import sys; from sealehl.stationary import simulate_to_file; "
+        code = ("import sys; from sealehl.stationary_child import simulate_to_file; "
                 "simulate_to_file(*sys.argv[1:])")
         self._log = open(folder / "stderr.txt", "a")  # closed in __exit__
         self._proc = subprocess.Popen(
@@ -89,7 +88,7 @@ class StationaryProcess:
                 wait()
             time.sleep(0.2)
         if self._results.is_file() and (self._proc is None or self._proc.returncode == 0):
-            return xr.load_dataset(self._results, engine="h5netcdf")
+            return read_dataset(self._results)
         err = (self._folder / "stderr.txt").read_text()
         lines = [line for line in err.strip().splitlines() if line.strip()]
         reason = lines[-1] if lines else f"exit code {self._proc.returncode}"
@@ -110,7 +109,7 @@ class StationaryProcess:
         for path in (self._results, self._partial):
             if path.is_file():
                 try:
-                    return xr.load_dataset(path, engine="h5netcdf")
+                    return read_dataset(path)
                 except (OSError, ValueError):
                     return None
         return None
@@ -123,80 +122,6 @@ class StationaryProcess:
             self._log.close()
         if self._tmp is not None:
             self._tmp.cleanup()
-
-
-def _die_with_parent(parent: int) -> None:
-    """Make this (child) process end when its parent does, however the parent ends."""
-    import sys
-
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
-        except (OSError, AttributeError):
-            pass
-
-    def watch() -> None:  # (also where prctl is missing; and a parent gone before prctl)
-        import time
-
-        while True:
-            if os.getppid() != parent:
-                os._exit(1)
-            time.sleep(0.5)
-
-    if os.getppid() != parent:
-        os._exit(1)
-    threading.Thread(target=watch, name="sealehl-parent-watch", daemon=True).start()
-
-
-def _write_netcdf(ds: xr.Dataset, path: Path) -> None:
-    """``ds.to_netcdf`` into ``path`` by a rename: complete or absent."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        ds.to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
-def simulate_to_file(case_path: str, nc_path: str, progress_path: str | None = None,
-                      checkpoint: str | None = None, parent: str | None = None) -> None:
-    """Child-process entry of :class:`StationaryProcess`: simulate a case file into NetCDF, writing
-    each accepted step's ``time dt iterations`` to ``progress_path`` (replaced each time).
-    With ``checkpoint`` (a folder), checkpoints go there and a checkpoint found there is
-    resumed; after Ctrl-C (SIGTERM) the steps so far go to ``interrupted.nc`` beside ``nc_path``
-    (exit code 130; 143). With ``parent`` (its process id), the process ends when its parent does."""
-    import sys
-
-    if parent is not None:
-        _die_with_parent(int(parent))
-    hooks = []
-    if progress_path is not None:
-        target = Path(progress_path)
-        scratch = target.with_suffix(".tmp")
-
-        def report(info: StepInfo) -> None:
-            scratch.write_text(f"{float(info.time)!r} {float(info.dt)!r} {int(info.iterations)}")
-            os.replace(scratch, target)
-
-        hooks.append(report)
-    from .checkpoint import FILE
-    from .simulation import simulate  # (the child runs the same code as the parent)
-
-    again = checkpoint is not None and (Path(checkpoint) / FILE).is_file()
-    with INTERRUPTS:
-        try:
-            ds = simulate(None if again else case_path, hooks=hooks, checkpoint=checkpoint,
-                          resume=checkpoint if again else None)
-        except RunInterrupted as exc:
-            with INTERRUPTS.ignored():
-                if exc.dataset is not None:
-                    _write_netcdf(exc.dataset, Path(nc_path).with_name("interrupted.nc"))
-            sys.exit(128 + exc.signum)
-        with INTERRUPTS.ignored():  # (done: a late Ctrl-C does not lose the results)
-            _write_netcdf(ds, Path(nc_path))
 
 
 def stationary_variant(case: Case) -> Case:

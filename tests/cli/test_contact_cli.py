@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from sealehl.case import case_from_dict
-from sealehl.cli import app
-from sealehl.contact.from_case import (
+from sealehl.build.contact import (
     contact_modulus_for_case,
     contact_table_for_case,
     friction_curve_for_case,
     psd_for_case,
 )
+from sealehl.case import case_from_dict
+from sealehl.cli import app
 from sealehl.errors import CaseError
 
 BASE = {
@@ -75,7 +75,7 @@ def test_missing_material_is_a_clear_error(tmp_path):
 def test_smooth_rod_has_no_curves(tmp_path):
     d = {**BASE, "rod": {"roughness": "smooth"}}
     with pytest.raises(CaseError, match="smooth"):
-        from sealehl.contact.from_case import write_contact_files
+        from sealehl.cli.contact import write_contact_files
 
         write_contact_files(case_from_dict(d), tmp_path / "o")
     assert float(contact_table_for_case(case_from_dict(d)).pressure_at(0.0)) == 0.0

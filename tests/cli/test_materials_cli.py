@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from sealehl.build.material import material_for_case
 from sealehl.case import case_from_dict
 from sealehl.cli import app
 from sealehl.errors import CaseError
-from sealehl.materials import Hyperelastic, Viscoelastic, from_case, small_strain_moduli
+from sealehl.materials import Hyperelastic, Viscoelastic, small_strain_moduli
 from sealehl.materials.viscoelastic import wlf_shift
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "materials"
@@ -111,17 +112,17 @@ def test_case_material_section_units_and_nbr70():
                   "D1": "0.0257 1/MPa", "density": "1.25 g/cm^3", "prony": "nbr70"})
     assert case.material.D1 == pytest.approx(2.57e-8, rel=1e-12)
     assert case.material.density == pytest.approx(1250.0)
-    mat = from_case(case.material)
+    mat = material_for_case(case.material)
     assert isinstance(mat, Viscoelastic) and mat.n_terms == 26
-    assert small_strain_moduli(case.material)[2] == pytest.approx(9.344e6, rel=1e-3)
+    assert small_strain_moduli(material_for_case(case.material))[2] == pytest.approx(9.344e6, rel=1e-3)
     table = _case({"model": "neo-hooke", "C10": "0.5 MPa", "D1": "1e-3 1/MPa",
                    "prony": [[0.3, "10 ms"], [0.2, 1.0]]}).material
-    vis = from_case(table)
+    vis = material_for_case(table)
     np.testing.assert_allclose(vis.tau, [0.01, 1.0])
-    assert isinstance(from_case(_case({"model": "neo-hooke", "C10": 5e5, "D1": 1e-9}).material),
+    assert isinstance(material_for_case(_case({"model": "neo-hooke", "C10": 5e5, "D1": 1e-9}).material),
                       Hyperelastic)
     # Yeoh's C20, C30 are optional (default 0)
-    yeoh = from_case(_case({"model": "yeoh", "C10": "0.5 MPa", "C20": "-0.01 MPa",
+    yeoh = material_for_case(_case({"model": "yeoh", "C10": "0.5 MPa", "C20": "-0.01 MPa",
                             "D1": "1e-3 1/MPa"}).material)
     assert yeoh.params == {"C10": 5e5, "C20": -1e4, "C30": 0.0, "D1": 1e-9}
 

@@ -122,6 +122,7 @@ def test_smooth_rod_mount_matches_hertz_peak_pressure():
     # peak contact pressure vs Hertz line contact p0 = sqrt(w E*/(pi R)) with the cord's
     # small-strain E* = E/(1 - nu^2). 10 %: coarse 80 um film mesh and b/R ~ 0.18, where Hertz
     # is only a loose check (REFERENCES.md)
+    from sealehl.build.material import material_for_case
     from sealehl.materials import small_strain_moduli
 
     case = sealehl.load_case("test_rig", [
@@ -132,7 +133,7 @@ def test_smooth_rod_mount_matches_hertz_peak_pressure():
     ds = sealehl.simulate(case)
     assert ds.attrs["status"] == "completed", ds.attrs.get("failure")
     np.testing.assert_allclose(ds["normal_force_solid"].values, 31.1, rtol=1e-6)
-    _, _, E, nu = small_strain_moduli(case.material)
+    _, _, E, nu = small_strain_moduli(material_for_case(case.material))
     w = 31.1 / 0.04
     p0 = np.sqrt(w * E / (1 - nu**2) / (np.pi * 2.5e-3))
     peak = float(np.nanmax(ds["solid_pressure"].isel(snapshot=0)))

@@ -75,7 +75,7 @@ def test_invalid_case_changes_nothing_in_the_output_folder(tmp_path):
 
 
 def test_folder_check_leaves_no_folder_it_created(tmp_path):
-    from sealehl.results import check_output_folder
+    from sealehl.io.netcdf import check_output_folder
 
     target = tmp_path / "a" / "b" / "c"
     assert check_output_folder(target) == target
@@ -274,11 +274,12 @@ def test_sigterm_in_python_raises_run_interrupted(tmp_path):
 
 
 def test_one_folder_check_for_every_subcommand(tmp_path):
-    from sealehl import outdir, results
+    from sealehl import outdir
+    from sealehl.io import netcdf
 
     a_file = tmp_path / "a_file"
     a_file.write_text("")
-    for check, label in ((results.check_output_folder, "output folder"),
+    for check, label in ((netcdf.check_output_folder, "output folder"),
                          (outdir.check_output_folder, "output folder")):
         with pytest.raises(CaseError, match=f"{label} '{a_file}': exists and is not a folder"):
             check(a_file)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sealehl.contact import psd as P
+from sealehl.contact import surfaces as S
 from sealehl.validation import contact as V
 
 
@@ -22,7 +22,7 @@ def live_rows():
     model = V.bem_model_psd(n)
     rows = []
     for seed in (10, 11, 12):
-        h = P.synthesize_surface(model, n, 1.0, seed)
+        h = S.synthesize_surface(model, n, 1.0, seed)
         p = V.bem_pressures(model, 1.0)
         gaps, areas = V.bem_solve(h, 1.0, p, 1.0)
         rows += [{"seed": seed, "n": n, "pressure": pi, "mean_gap": g, "area": a}
@@ -54,7 +54,7 @@ def test_tamaas_and_contactmechanics_agree():
 
     n = 128
     model = V.bem_model_psd(n, q1_modes=16)
-    h = P.synthesize_surface(model, n, 1.0, seed=4)
+    h = S.synthesize_surface(model, n, 1.0, seed=4)
     p = float(V.bem_pressures(model, 1.0)[1])
     gap_t, area_t = V.bem_solve(h, 1.0, np.array([p]), 1.0)
     sub = CM.PeriodicFFTElasticHalfSpace((n, n), 1.0, physical_sizes=(1.0, 1.0))

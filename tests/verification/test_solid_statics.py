@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from sealehl.interface import Coulomb, RigidContact, RigidRod, default_hard_wall
 from sealehl.materials.hyperelastic import make_hyperelastic
 from sealehl.solid.holder import DofMap, Holder
 from sealehl.solid.model import SolidModel
-from sealehl.solid.newton import solve_static
-from sealehl.solid.rigid_contact import Coulomb, RigidContact, RigidRod, default_hard_wall
 from sealehl.solid.system import SolidSystem
+from sealehl.solver.static import solve_static
 from sealehl.validation import solid as cases
 from sealehl.validation._solid_meshes import rectangle
 

@@ -1,45 +1,26 @@
 """The ``sealehl`` command line: a thin typer layer over the Python API.
 
-Each command module registers its commands on :data:`app`; physics is imported inside the
-command functions, so ``sealehl --help`` stays fast and importing this package does no work.
+Each command module registers its commands on :data:`app` (:mod:`sealehl.cli._app`, which the
+command modules import; never this package); physics is imported inside the command functions,
+so ``sealehl --help`` stays fast and importing this package does no work.
 Exit codes: 0 success, 1 the simulation failed (results kept and marked), 2 invalid input,
 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
 
-import os
 import sys
+import warnings
 
 import typer
 
-app = typer.Typer(
-    name="sealehl",
-    help="Transient EHL simulation of translational hydraulic seals.",
-    no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-)
+from ..errors import BareNumberWarning, CaseError, SimulationError
 
-#: Set by the global ``--debug`` option (or SEALEHL_DEBUG=1): an unexpected error shows its
-#: traceback instead of the one-line "internal error" message.
-_DEBUG = {"on": False}
+# the commands register themselves on `app` when their modules are imported
+from . import contact, material, run  # noqa: F401  (sealehl contact, material ..., run, validate)
+from ._app import app, debug_on
 
-
-@app.callback()
-def _options(
-    debug: bool = typer.Option(
-        False, "--debug", envvar="SEALEHL_DEBUG",
-        help="Show the full traceback of an unexpected (internal) error.",
-    ),
-) -> None:
-    """Transient EHL simulation of translational hydraulic seals."""
-    _DEBUG["on"] = debug
-
-
-def _debug() -> bool:
-    return _DEBUG["on"] or os.environ.get("SEALEHL_DEBUG", "").strip().lower() in (
-        "1", "true", "yes", "on")
+__all__ = ["app", "main"]
 
 
 def _case_of(argv: list[str]) -> str:
@@ -66,18 +47,8 @@ def _internal_error(exc: BaseException) -> None:
     sys.exit(1)
 
 
-# Command modules register themselves on `app` when imported.
-from . import contact as _contact  # noqa: F401  (sealehl contact)
-from . import material as _material  # noqa: F401  (sealehl material ...)
-from . import run as _run  # noqa: F401  (sealehl run, sealehl validate)
-
-
 def main() -> None:
     """Console entry point: maps sealehl errors to exit codes without tracebacks."""
-    import warnings
-
-    from ..errors import BareNumberWarning, CaseError, SimulationError
-
     default_show = warnings.showwarning
 
     def show(message, category, *args, **kwargs):  # sealehl's own warnings as one line
@@ -106,6 +77,6 @@ def main() -> None:
         if hasattr(exc, "show") and hasattr(exc, "exit_code"):
             exc.show()
             sys.exit(2)
-        if _debug():
+        if debug_on():
             raise
         _internal_error(exc)

@@ -9,14 +9,18 @@ from typing import Annotated
 
 import typer
 
+from ..materials.registry import law_names
 from ..outdir import check_output_folder
-from . import app
+from ._app import app
 
 material_app = typer.Typer(
     help="Fit rubber material laws to test data (hyperelastic, Prony series).",
     no_args_is_help=True,
 )
 app.add_typer(material_app, name="material")
+
+#: --model's help: the registered laws (the registry imports no JAX), e.g. "a, b or c".
+_LAWS_HELP = " or ".join(filter(None, (", ".join(law_names()[:-1]), law_names()[-1])))
 
 
 def _check_finite(d: dict, command: str) -> None:
@@ -41,7 +45,7 @@ def _check_finite(d: dict, command: str) -> None:
 def fit_command(
     data: Annotated[Path, typer.Argument(help="CSV with columns stretch,stress_Pa,mode")],
     model: Annotated[
-        str, typer.Option("--model", help="mooney-rivlin, neo-hooke or yeoh")
+        str, typer.Option("--model", help=_LAWS_HELP)
     ] = "mooney-rivlin",
     d1: Annotated[
         str | None,
@@ -58,8 +62,8 @@ def fit_command(
 ) -> None:
     """Fit a hyperelastic law to nominal stress-stretch data (uniaxial, biaxial, planar)."""
     from ..errors import CaseError
-    from ..materials.fitting import fit_hyperelastic, read_stress_stretch_csv
-    from ..materials.hyperelastic import law_names
+    from ..materials.fit_data import read_stress_stretch_csv
+    from ..materials.hyperelastic_fit import fit_hyperelastic
     from ..units import to_si
 
     if model not in law_names():
@@ -132,7 +136,8 @@ def fit_prony_command(
 ) -> None:
     """Fit a non-negative Prony series to a DMA master curve (storage and loss modulus)."""
     from ..errors import CaseError
-    from ..materials.fitting import MAX_PER_DECADE, fit_prony, read_dma_csv
+    from ..materials.fit_data import read_dma_csv
+    from ..materials.prony_fit import MAX_PER_DECADE, fit_prony
     from ..materials.viscoelastic import wlf_shift
 
     if not (math.isfinite(per_decade) and 0.0 < per_decade <= MAX_PER_DECADE):

@@ -8,7 +8,11 @@ from typing import Annotated
 
 import typer
 
-from . import app
+from ..build.motion import end_time
+from ..case import load_case
+from ..checkpoint import output_folder_of
+from ..errors import CaseError, OutputError, RunInterrupted
+from ._app import app
 
 
 @app.command("run")
@@ -29,10 +33,7 @@ def run_command(
         "(deletes its checkpoint)")] = False,
 ) -> None:
     """Simulate a case and write results.nc, timeseries.csv and plots to the output folder."""
-    from ..case import load_case
-    from ..checkpoint import output_folder_of
-    from ..errors import CaseError, OutputError, RunInterrupted
-    from ..simulation import run
+    from ..simulation import run  # (JAX: imported when a run starts)
 
     try:
         if out == "":
@@ -55,10 +56,11 @@ def run_command(
         else:
             out = Path("out") if out is None else Path(out)
             loaded = load_case(case, set_)  # invalid input stops here: nothing is written
-            late = [t for t in loaded.output.snapshots if t > loaded.end_time * (1 + 1e-12)]
+            t_end = end_time(loaded)
+            late = [t for t in loaded.output.snapshots if t > t_end * (1 + 1e-12)]
             if late:
                 typer.echo(f"warning: output.snapshots at {', '.join(f'{t:g}' for t in late)} s "
-                           f"come after the end time {loaded.end_time:g} s: not recorded",
+                           f"come after the end time {t_end:g} s: not recorded",
                            err=True)
             ds = run(loaded, out, progress=progress, plots=plots, restart=restart)
     except RunInterrupted as exc:  # Ctrl-C, SIGTERM: what was computed is written, and the checkpoint
@@ -86,7 +88,7 @@ def validate_command(
     out: Annotated[Path | None, typer.Option("-o", "--out", help="folder for comparison plots")] = None,
 ) -> None:
     """Run every verification case against its reference and print a table."""
-    from ..validation import run_all
+    from ..validation import run_all  # (JAX: imported when the cases run)
 
     checks = run_all(name, plot_dir=out)
     if json_:

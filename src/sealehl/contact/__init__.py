@@ -1,10 +1,12 @@
 """Rough-surface contact: roughness spectra, Persson contact curves, viscoelastic rubber friction.
 
 - :mod:`.psd` — the rod's power spectrum C(q) (Persson convention), models, files, 1D → 2D
-- :mod:`.persson` — mean separation u(p) and real area A/A0(p), cached tables with smooth
-  monotone interpolants p_solid(h), A/A0(h) that JAX can trace and differentiate
+- :mod:`.persson` — mean separation u(p) and real area A/A0(p), tabulated once per input (cached)
+- :mod:`.laws` — the contact laws p_solid(h), A/A0(h) the interface evaluates: the tables' smooth
+  monotone interpolants that JAX can trace and differentiate, a capped wall, a smooth rod
 - :mod:`.rubber_friction` — Persson's hysteretic friction coefficient μ(v) from a Prony series
-- :mod:`.from_case` — the only part that knows about case objects (:func:`contact_table_for_case`)
+
+These know nothing of case files: :mod:`sealehl.build.contact` builds them from a case.
 """
 
 from __future__ import annotations
@@ -15,9 +17,9 @@ import importlib
 #: ``rubber_friction`` load JAX (~1.4 s), which validating a case's spectrum (``psd``) does not
 #: need.
 _NAMES = {
-    **dict.fromkeys(("DEFAULT_GAMMA", "CappedWall", "ContactTable", "NoContact", "area_ratio",
-                     "contact_curves", "contact_table", "effective_modulus", "mean_separation"),
-                    "persson"),
+    **dict.fromkeys(("DEFAULT_GAMMA", "area_ratio", "contact_curves", "contact_table",
+                     "effective_modulus", "mean_separation"), "persson"),
+    **dict.fromkeys(("CappedWall", "ContactTable", "NoContact"), "laws"),
     **dict.fromkeys(("PSD", "psd_1d_to_2d", "psd_2d_to_1d", "self_affine"), "psd"),
     **dict.fromkeys(("complex_modulus", "friction_coefficient"), "rubber_friction"),
 }

@@ -17,8 +17,8 @@ Discretisation: uniform grid on [x_in, x_out], conservative finite volumes (cent
 means of H^3), piecewise-constant pressure cells with the exact log-kernel integral for the
 deformation, the cavitation condition as a complementarity problem P >= 0, -r >= 0, P r = 0
 (r the Reynolds residual) solved with a smoothed Fischer-Burmeister function, and H0 from the
-load balance; Newton with the exact (AD) Jacobian, started from the Hertz pressure at
-M = 3 and continued in M.
+load balance; Newton (:func:`sealehl.solver.newton.newton`, dense LU) with the exact (AD)
+Jacobian, started from the Hertz pressure at M = 3 and continued in M.
 
 This is sealehl's own, independent of the coupled finite-element seal model: it gives the
 minimum film (which Moes' formula does not) and checks the central-film formula.
@@ -31,6 +31,8 @@ from functools import lru_cache
 import numpy as np
 
 from .._jax import jax, jnp
+from ..solver.linear import DenseLU
+from ..solver.newton import LineSearch, ResidualNorm, newton
 from .ehl_formulas import moes_central
 
 
@@ -75,24 +77,13 @@ def _discretisation(x_in: float, x_out: float, n: int):
 
 
 def _newton(res, jac, z, lam, tolerance, max_iterations):
-    r = res(z, lam)
-    norm = float(jnp.linalg.norm(r))
-    for _ in range(max_iterations):
-        if norm < tolerance:
-            return z, norm
-        dz = jnp.linalg.solve(jac(z, lam), -r)
-        step = 1.0
-        while True:
-            z_try = z + step * dz
-            r_try = res(z_try, lam)
-            n_try = float(jnp.linalg.norm(r_try))
-            if (np.isfinite(n_try) and n_try < (1.0 - 1e-4 * step) * norm) or step < 1e-3:
-                break
-            step *= 0.5
-        if not np.isfinite(n_try):
-            return z, np.inf
-        z, r, norm = z_try, r_try, n_try
-    return z, norm
+    """Newton on the dense system with JAX's LU: converged when ``|r| <= tolerance``; the line
+    search halves the step down to 1/1024 and keeps the last trial. Returns (z, |r|, converged)."""
+    result = newton(lambda w: (res(w, lam), jac(w, lam)), z,
+                    test=ResidualNorm(rtol=0.0, atol=tolerance, floor=0.0), linear=DenseLU(),
+                    line_search=LineSearch(max_halvings=10, keep="last"),
+                    max_iterations=max_iterations)
+    return jnp.asarray(result.z), result.residual_norm, result.converged
 
 
 def solve_isoviscous_line(M: float, *, x_in: float = -3.0, x_out: float = 1.4, n: int = 441,
@@ -117,8 +108,8 @@ def solve_isoviscous_line(M: float, *, x_in: float = -3.0, x_out: float = 1.4, n
     factor, m_prev = growth, None
     while True:
         lam = 3.0 * np.pi**2 / (8.0 * m * m)
-        z_new, norm = _newton(res, jac, z, lam, tolerance, max_iterations)
-        if norm < tolerance:
+        z_new, norm, converged = _newton(res, jac, z, lam, tolerance, max_iterations)
+        if converged:
             z = z_new
             if m >= M:
                 break

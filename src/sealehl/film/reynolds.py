@@ -38,6 +38,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from .._jax import jnp
+from .flow_factors import FlowFactorModel
 
 #: Cavitation models.
 CAVITATION_MODELS = ("mass-conserving", "clamp")
@@ -55,6 +56,10 @@ class FilmParameters(NamedTuple):
     transient: bool = True  # keep the storage term d(theta h L)/dt
     upwind_velocity: float = 1e-6  # below this |Couette velocity| [m/s] upwinding fades out
     smoothing: float = 1e-8  # Fischer-Burmeister smoothing: a*b = smoothing**2 / 2 at a root
+    # the average Reynolds equation's flow factors (sealehl.film.flow_factors; None: a smooth
+    # film) and the combined rms roughness they are scaled with [m]
+    flow_factors: FlowFactorModel | None = None
+    roughness: float = 0.0
 
 
 class FilmKinematics(NamedTuple):
@@ -93,21 +98,26 @@ def control_lengths(x):
     return jnp.concatenate([dx[:1] / 2, (dx[:-1] + dx[1:]) / 2, dx[-1:] / 2])
 
 
-def face_fluxes(p, theta, kin: FilmKinematics, eta: float, upwind_velocity: float = 1e-6):
+def face_fluxes(p, theta, kin: FilmKinematics, params: FilmParameters):
     """Volume flux per unit width through each face, relative to the moving face [m²/s].
 
-    Returns (F, poiseuille, couette) with shape (n-1,), faces between consecutive nodes.
+    Returns (F, poiseuille, couette) with shape (n-1,), faces between consecutive nodes; with
+    flow factors (``params.flow_factors``) both parts are the average Reynolds equation's.
     """
     dx = jnp.diff(kin.x)
     h_f = 0.5 * (kin.h[1:] + kin.h[:-1])
-    poiseuille = -(h_f**3) / (12.0 * eta) * jnp.diff(p) / dx
-    c = 0.5 * (kin.u_rod + 0.5 * (kin.u_seal[1:] + kin.u_seal[:-1])) - 0.5 * (kin.w[1:] + kin.w[:-1])
+    poiseuille = -(h_f**3) / (12.0 * params.eta) * jnp.diff(p) / dx
+    u_seal_f = 0.5 * (kin.u_seal[1:] + kin.u_seal[:-1])
+    c = 0.5 * (kin.u_rod + u_seal_f) - 0.5 * (kin.w[1:] + kin.w[:-1])
     # upwind theta with a smoothed sign of c: exact upwinding for |c| >> upwind_velocity, the
     # central mean as c -> 0 (a seal sticking to the rod has c ~ 0, where a hard switch would
     # make the Newton iteration chatter; the Couette flux itself vanishes there)
-    sgn = c / jnp.sqrt(c * c + upwind_velocity**2)
+    sgn = c / jnp.sqrt(c * c + params.upwind_velocity**2)
     theta_up = 0.5 * (theta[:-1] + theta[1:]) + 0.5 * sgn * (theta[:-1] - theta[1:])
     couette = h_f * theta_up * c
+    if params.flow_factors is not None:
+        poiseuille, couette = params.flow_factors.fluxes(
+            poiseuille, couette, h_f, theta_up, kin.u_rod - u_seal_f, params.roughness)
     return poiseuille + couette, poiseuille, couette
 
 
@@ -130,7 +140,7 @@ def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, d
     row 2i+1 its complementarity (mass-conserving) or θ_i - 1 = 0 (clamp). Edge nodes get
     (p - p_edge)/p_ref and θ - 1.
     """
-    F, _, _ = face_fluxes(p, theta, kin, params.eta, params.upwind_velocity)
+    F, _, _ = face_fluxes(p, theta, kin, params)
     div = jnp.concatenate([F[:1], F[1:] - F[:-1], -F[-1:]])  # outflow - inflow per node
     mass = (div + storage_rate(theta, theta_old, kin, params, dt)) / control_lengths(kin.x)
     n = p.shape[0]
@@ -168,7 +178,7 @@ def edge_flow_rates(p, theta, theta_old, kin: FilmKinematics, params: FilmParame
     ``q_inlet - q_outlet = d/dt (total stored volume)`` holds exactly (discrete conservation).
     The edges move with their nodes; the rates are relative to them.
     """
-    F, _, _ = face_fluxes(p, theta, kin, params.eta, params.upwind_velocity)
+    F, _, _ = face_fluxes(p, theta, kin, params)
     rate = storage_rate(theta, theta_old, kin, params, dt)
     q_in = F[0] + rate[0]
     q_out = F[-1] - rate[-1]

@@ -2,64 +2,59 @@
 
 Public API (SI units throughout):
 
-* :mod:`.hyperelastic`: ``mooney_rivlin``, ``neo_hooke``, ``yeoh`` (pure JAX energies of F),
-  :class:`Hyperelastic`, :func:`make_hyperelastic`, :func:`small_strain_moduli`.
+* :mod:`.registry`: the hyperelastic laws by name (:data:`LAWS`, :func:`law`, :func:`register`,
+  :func:`law_names`); the shipped ones live one per module in :mod:`.laws` (Mooney-Rivlin,
+  neo-Hooke, Yeoh, each with its pure JAX energy of F) and are registered on import.
+* :mod:`.hyperelastic`: :class:`Hyperelastic`, :func:`make_hyperelastic`,
+  :func:`small_strain_moduli` (stresses and tangents by AD; kinematics in :mod:`.invariants`).
 * :mod:`.viscoelastic`: :class:`Viscoelastic` (``init_state``, ``pk2_update``, complex and
   relaxation moduli), :func:`make_viscoelastic`, :func:`wlf_shift`.
-* :mod:`.fitting`: hyperelastic and Prony fits to test data, Drucker stability.
-* :mod:`.library`: :func:`nbr70` (the paper's Mooney-Rivlin plus an assumed Prony series).
-* :func:`from_case`: the one function that reads a case ``[material]`` section.
+* :mod:`.analytic` (closed-form homogeneous stresses), :mod:`.drivers` (the numerical test
+  machine), :mod:`.hyperelastic_fit`, :mod:`.drucker`, :mod:`.prony_fit` (fits to test data and
+  Drucker stability), :mod:`.fit_data` (their data files), :mod:`.library` (:func:`nbr70`: the
+  paper's Mooney-Rivlin plus an assumed Prony series), :mod:`.plots`.
 
-Theory and the reasoning behind the defaults: ``docs/materials.md``.
+Importing this package imports no JAX: the registry and the laws are plain Python, and the
+names of :mod:`.hyperelastic` and :mod:`.viscoelastic` load on first use. Theory and the
+reasoning behind the defaults: ``docs/materials.md``.
 """
 
 from __future__ import annotations
 
-from .hyperelastic import (
-    Hyperelastic,
-    make_hyperelastic,
-    mooney_rivlin,
-    neo_hooke,
-    small_strain_moduli,
-    yeoh,
-)
-from .viscoelastic import Viscoelastic, make_viscoelastic, wlf_shift
+from importlib import import_module
+
+from . import laws  # noqa: F401  (importing it registers the shipped laws)
+from .registry import LAWS, Law, law, law_names, register
+
+#: Public names loaded on first use (they import JAX), and their modules.
+_LAZY = {
+    "Hyperelastic": "hyperelastic",
+    "make_hyperelastic": "hyperelastic",
+    "small_strain_moduli": "hyperelastic",
+    "Viscoelastic": "viscoelastic",
+    "make_viscoelastic": "viscoelastic",
+    "wlf_shift": "viscoelastic",
+}
 
 
-def from_case(section) -> Hyperelastic | Viscoelastic:
-    """Build the material of a case ``[material]`` section (:class:`sealehl.case.Material`).
-
-    Returns a :class:`Hyperelastic` when ``prony = "none"``, else a :class:`Viscoelastic` whose
-    base law is the section's hyperelastic law (long-term response): ``prony = "nbr70"`` takes
-    the bundled NBR 70 Prony series, a table of [g, tau] pairs takes those terms.
-    """
-    from .hyperelastic import required_parameters
-
-    names = required_parameters(section.model)
-    params = {k: getattr(section, k) for k in names if getattr(section, k) is not None}
-    base = make_hyperelastic(section.model, **params)
-    prony = section.prony
-    if isinstance(prony, str):
-        if prony == "none":
-            return base
-        from .library import PRONY_SETS
-
-        g, tau = PRONY_SETS[prony]()
-        return make_viscoelastic(base, g, tau, name=prony)
-    g = [p[0] for p in prony]
-    tau = [p[1] for p in prony]
-    return make_viscoelastic(base, g, tau, name="table")
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = [
+    "LAWS",
     "Hyperelastic",
+    "Law",
     "Viscoelastic",
-    "from_case",
+    "law",
+    "law_names",
     "make_hyperelastic",
     "make_viscoelastic",
-    "mooney_rivlin",
-    "neo_hooke",
+    "register",
     "small_strain_moduli",
     "wlf_shift",
-    "yeoh",
 ]

@@ -9,29 +9,23 @@ lambar_i = J^(-1/3) lam_i, the principal Kirchhoff stresses tau_i = lam_i dpsi/d
           + 2 J (J - 1) / D1,
 
 and the nominal (first Piola-Kirchhoff) stresses P_i = tau_i / lam_i. W1 = dW/dI1bar,
-W2 = dW/dI2bar: Mooney-Rivlin (C10, C01), neo-Hooke (C10, 0), Yeoh
-(C10 + 2 C20 x + 3 C30 x^2, 0) with x = I1bar - 3.
+W2 = dW/dI2bar in closed form come from the law's registry entry (``psi_derivatives``), e.g.
+Mooney-Rivlin (C10, C01), Yeoh (C10 + 2 C20 x + 3 C30 x^2, 0) with x = I1bar - 3.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..errors import CaseError
 from .drivers import check_mode
+from .registry import law as registered_law
 
 
-def w_derivatives(name: str, params: dict, I1b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(W1, W2) of a law at I1bar (they do not depend on I2bar for these laws)."""
-    x = I1b - 3.0
-    if name == "mooney-rivlin":
-        return np.full_like(x, params["C10"]), np.full_like(x, params["C01"])
-    if name == "neo-hooke":
-        return np.full_like(x, params["C10"]), np.zeros_like(x)
-    if name == "yeoh":
-        c20, c30 = params.get("C20", 0.0), params.get("C30", 0.0)
-        return params["C10"] + 2.0 * c20 * x + 3.0 * c30 * x**2, np.zeros_like(x)
-    raise CaseError(f"no closed form for model {name!r}")
+def w_derivatives(name: str, params: dict, I1b: np.ndarray, I2b: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """(W1, W2) of law ``name`` at (I1bar, I2bar); an omitted optional constant is 0."""
+    law = registered_law(name)
+    return law.psi_derivatives(I1b, I2b, *law.iso_values(params))
 
 
 def principal_kirchhoff(name: str, params: dict, l1, l2, l3) -> tuple[np.ndarray, ...]:
@@ -41,7 +35,7 @@ def principal_kirchhoff(name: str, params: dict, l1, l2, l3) -> tuple[np.ndarray
     lb2 = (J ** (-1.0 / 3.0) * lam) ** 2
     I1b = lb2.sum(axis=0)
     I2b = lb2[0] * lb2[1] + lb2[1] * lb2[2] + lb2[0] * lb2[2]
-    W1, W2 = w_derivatives(name, params, I1b)
+    W1, W2 = w_derivatives(name, params, I1b, I2b)
     vol = 2.0 * J * (J - 1.0) / params["D1"]
     return tuple(
         2.0 * W1 * (lb2[i] - I1b / 3.0) + W2 * (2.0 * lb2[i] * (I1b - lb2[i]) - 4.0 * I2b / 3.0)

@@ -22,7 +22,10 @@ import numpy as np
 
 from .._jax import jax, jnp
 from ..errors import CaseError
-from .hyperelastic import LAWS, Hyperelastic, invariants_C, volumetric
+from .hyperelastic import Hyperelastic
+from .invariants import invariants_C, volumetric
+from .registry import Law
+from .registry import law as registered_law
 
 MODES = ("uniaxial", "biaxial", "planar")
 
@@ -38,6 +41,17 @@ def check_mode(mode: str) -> str:
             f"mode {mode!r}: unknown.{close_match_hint(mode, MODES)} Allowed: {', '.join(MODES)}"
         )
     return mode
+
+
+def principal_stretches(mode: str, lam) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Incompressible principal stretches (lam1, lam2, lam3) of a test; lam3 is free."""
+    check_mode(mode)
+    lam = np.asarray(lam, dtype=float)
+    if mode == "uniaxial":
+        return lam, lam**-0.5, lam**-0.5
+    if mode == "biaxial":
+        return lam, lam, lam**-2.0
+    return lam, np.ones_like(lam), 1.0 / lam
 
 
 def deformation(mode: str, lam, t) -> jnp.ndarray:
@@ -114,15 +128,15 @@ def history(material, mode: str, stretch, times, newton_iterations: int = 12):
 
 
 @cache
-def _nominal_stress_kernel(name: str, mode: str):
+def _nominal_stress_kernel(law: Law, mode: str):
     """Jitted P11(lam; iso constants, D1) of a law, compiled once per (law, mode)."""
-    law = LAWS[name]
     i, j = _FREE[mode]
 
     def pk2(F, c, D1):
         def psi_C(C):
             I1b, I2b, J = invariants_C(C)
-            return law.iso(I1b, I2b, *[c[k] for k in range(len(law.params))]) + volumetric(J, D1)
+            iso = [c[k] for k in range(len(law.iso_parameters))]
+            return law.psi(I1b, I2b, *iso) + volumetric(J, D1)
 
         return 2.0 * jax.grad(psi_C)(F.T @ F)
 
@@ -144,7 +158,8 @@ def nominal_stress_params(name: str, mode: str, stretch, c, D1):
     law's parameter order) and D1 [1/Pa]; lateral stretch solved (JAX, differentiable in c)."""
     check_mode(mode)
     lam = jnp.atleast_1d(jnp.asarray(stretch, dtype=float))
-    return _nominal_stress_kernel(name, mode)(lam, jnp.asarray(c, dtype=float), D1)
+    kernel = _nominal_stress_kernel(registered_law(name), mode)
+    return kernel(lam, jnp.asarray(c, dtype=float), D1)
 
 
 def nominal_stress(material, mode: str, stretch) -> np.ndarray:
@@ -153,7 +168,7 @@ def nominal_stress(material, mode: str, stretch) -> np.ndarray:
     For a viscoelastic material this is the long-term (relaxed) curve of its base law.
     """
     base = material if isinstance(material, Hyperelastic) else material.base
-    c = [base.params[k] for k in LAWS[base.name].params]
+    c = [base.params[k] for k in base.law.iso_parameters]
     return np.asarray(nominal_stress_params(base.name, mode, stretch, c, base.params["D1"]))
 
 

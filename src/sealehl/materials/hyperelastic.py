@@ -1,29 +1,24 @@
-"""Hyperelastic strain-energy functions of the deformation gradient (ABAQUS convention).
+"""The generic hyperelastic material: a registered law with its parameters, stresses by AD.
 
-Every law is split into an isochoric part W(I1bar, I2bar) and a volumetric part U(J):
+Every law (:mod:`.registry`, one module each in :mod:`.laws`) is an isochoric part
+W(I1bar, I2bar) plus the ABAQUS volumetric part U(J) (:mod:`.invariants`):
 
 .. math::
 
-    \\psi(F) = W(\\bar I_1, \\bar I_2) + U(J), \\qquad U(J) = \\frac{(J - 1)^2}{D_1},
+    \\psi(F) = W(\\bar I_1, \\bar I_2) + U(J), \\qquad U(J) = \\frac{(J - 1)^2}{D_1}.
 
-    C = F^T F,\\quad J = \\det F,\\quad \\bar I_1 = J^{-2/3}\\,\\mathrm{tr}\\,C,\\quad
-    \\bar I_2 = J^{-4/3}\\,\\tfrac12\\left[(\\mathrm{tr}\\,C)^2 - \\mathrm{tr}(C^2)\\right].
-
-* Mooney-Rivlin: W = C10 (I1bar - 3) + C01 (I2bar - 3)
-* Neo-Hooke:     W = C10 (I1bar - 3)
-* Yeoh:          W = C10 (I1bar - 3) + C20 (I1bar - 3)^2 + C30 (I1bar - 3)^3
-
-(ABAQUS Analysis User's Manual, "Hyperelastic behavior of rubberlike materials"; paper: Mooney-
-Rivlin with C10 = -0.0416 MPa, C01 = 1.62 MPa, D1 = 0.0257 1/MPa.) Small-strain moduli:
-G = 2 (C10 + C01), K = 2 / D1. All parameters in SI (Pa, 1/Pa); psi in Pa (J/m^3 of reference
-volume). Plane strain and axisymmetric models pass the full 3x3 F (F33 = 1 or r/R).
+All parameters in SI (Pa, 1/Pa); psi in Pa (J/m^3 of reference volume). Plane strain and
+axisymmetric models pass the full 3x3 F (F33 = 1 or r/R). Small-strain moduli: G from the law's
+entry (Mooney-Rivlin: 2 (C10 + C01)), K = 2 / D1.
 
 Stresses and tangents come from automatic differentiation: P = dpsi/dF (first Piola-Kirchhoff),
-S = 2 dpsi/dC (second Piola-Kirchhoff), A = d^2 psi / dF dF.
+S = 2 dpsi/dC (second Piola-Kirchhoff), A = d^2 psi / dF dF. :func:`small_strain_moduli` and
+:func:`pk1_function` also take any other law the solid model accepts (a callable psi(F), an
+object with ``.psi``, a stateful law).
 
 Ogden is not provided: its energy needs the principal stretches, and differentiating an
 eigen-decomposition is singular at equal stretches (the reference state), which would need a
-special-cased implementation; the three polynomial laws cover the paper.
+special-cased implementation; the polynomial laws cover the paper.
 """
 
 from __future__ import annotations
@@ -33,137 +28,8 @@ from dataclasses import dataclass, field
 
 from .._jax import jax, jnp
 from ..errors import CaseError, close_match_hint
-
-# --------------------------------------------------------------------------------------------
-# Invariants and the pure energy functions
-# --------------------------------------------------------------------------------------------
-
-
-def det3(A: jnp.ndarray) -> jnp.ndarray:
-    """Determinant of a 3x3 matrix by cofactors (cheaper to differentiate than an LU)."""
-    return (
-        A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1])
-        - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
-        + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0])
-    )
-
-
-def inv3(A: jnp.ndarray) -> jnp.ndarray:
-    """Inverse of a 3x3 matrix by cofactors (adjugate / determinant)."""
-    cof = jnp.stack([
-        jnp.stack([A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1], A[1, 2] * A[2, 0] - A[1, 0] * A[2, 2],
-                   A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]]),
-        jnp.stack([A[0, 2] * A[2, 1] - A[0, 1] * A[2, 2], A[0, 0] * A[2, 2] - A[0, 2] * A[2, 0],
-                   A[0, 1] * A[2, 0] - A[0, 0] * A[2, 1]]),
-        jnp.stack([A[0, 1] * A[1, 2] - A[0, 2] * A[1, 1], A[0, 2] * A[1, 0] - A[0, 0] * A[1, 2],
-                   A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]]),
-    ])
-    return cof.T / det3(A)
-
-
-def invariants_C(C: jnp.ndarray) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
-    """Isochoric invariants (I1bar, I2bar) and J of a right Cauchy-Green tensor C (3x3).
-
-    J = sqrt(det C); I1bar = J^(-2/3) tr C; I2bar = J^(-4/3) (tr(C)^2 - tr(C^2)) / 2.
-    """
-    i1 = jnp.trace(C)
-    i2 = 0.5 * (i1**2 - jnp.trace(C @ C))
-    J = jnp.sqrt(det3(C))
-    return J ** (-2.0 / 3.0) * i1, J ** (-4.0 / 3.0) * i2, J
-
-
-def invariants_F(F: jnp.ndarray) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
-    """(I1bar, I2bar, J) from F directly: J = det F (cheaper to differentiate than sqrt det C)."""
-    J = det3(F)
-    C = F.T @ F
-    i1 = jnp.sum(F * F)
-    i2 = 0.5 * (i1**2 - jnp.sum(C * C))
-    return J ** (-2.0 / 3.0) * i1, J ** (-4.0 / 3.0) * i2, J
-
-
-def volumetric(J: jnp.ndarray, D1: float) -> jnp.ndarray:
-    """ABAQUS volumetric energy U(J) = (J - 1)^2 / D1 [Pa]; D1 [1/Pa] = 2/K."""
-    return (J - 1.0) ** 2 / D1
-
-
-def _w_mooney_rivlin(I1b, I2b, C10, C01):
-    return C10 * (I1b - 3.0) + C01 * (I2b - 3.0)
-
-
-def _w_neo_hooke(I1b, I2b, C10):
-    return C10 * (I1b - 3.0)
-
-
-def _w_yeoh(I1b, I2b, C10, C20, C30):
-    x = I1b - 3.0
-    return C10 * x + C20 * x**2 + C30 * x**3
-
-
-def _from_F(F: jnp.ndarray) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
-    return invariants_F(F)
-
-
-def mooney_rivlin(F: jnp.ndarray, C10: float, C01: float, D1: float) -> jnp.ndarray:
-    """Compressible Mooney-Rivlin energy [Pa] of a 3x3 deformation gradient F.
-
-    psi = C10 (I1bar - 3) + C01 (I2bar - 3) + (J - 1)^2 / D1  (C10, C01 in Pa, D1 in 1/Pa).
-    """
-    I1b, I2b, J = _from_F(F)
-    return _w_mooney_rivlin(I1b, I2b, C10, C01) + volumetric(J, D1)
-
-
-def neo_hooke(F: jnp.ndarray, C10: float, D1: float) -> jnp.ndarray:
-    """Compressible neo-Hooke energy [Pa]: psi = C10 (I1bar - 3) + (J - 1)^2 / D1."""
-    I1b, I2b, J = _from_F(F)
-    return _w_neo_hooke(I1b, I2b, C10) + volumetric(J, D1)
-
-
-def yeoh(F: jnp.ndarray, C10: float, C20: float, C30: float, D1: float) -> jnp.ndarray:
-    """Compressible Yeoh energy [Pa]: psi = sum_i Ci0 (I1bar - 3)^i + (J - 1)^2 / D1."""
-    I1b, I2b, J = _from_F(F)
-    return _w_yeoh(I1b, I2b, C10, C20, C30) + volumetric(J, D1)
-
-
-# --------------------------------------------------------------------------------------------
-# The law registry and the Hyperelastic object
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class _Law:
-    iso: Callable
-    params: tuple[str, ...]  # isochoric parameter names, in the order iso() takes them
-    shear: Callable  # small-strain shear modulus from the isochoric parameters
-
-    @property
-    def all_params(self) -> tuple[str, ...]:
-        return (*self.params, "D1")
-
-
-LAWS: dict[str, _Law] = {
-    "mooney-rivlin": _Law(_w_mooney_rivlin, ("C10", "C01"), lambda p: 2.0 * (p["C10"] + p["C01"])),
-    "neo-hooke": _Law(_w_neo_hooke, ("C10",), lambda p: 2.0 * p["C10"]),
-    "yeoh": _Law(_w_yeoh, ("C10", "C20", "C30"), lambda p: 2.0 * p["C10"]),
-}
-
-
-def law_names() -> list[str]:
-    """Names accepted by :func:`make_hyperelastic`."""
-    return list(LAWS)
-
-
-def required_parameters(name: str) -> tuple[str, ...]:
-    """Parameter names a law needs, e.g. ``("C10", "C01", "D1")`` for Mooney-Rivlin."""
-    return _law(name).all_params
-
-
-def _law(name: str) -> _Law:
-    if name not in LAWS:
-        raise CaseError(
-            f"hyperelastic model {name!r}: unknown.{close_match_hint(name, LAWS)} "
-            f"Allowed: {', '.join(LAWS)}"
-        )
-    return LAWS[name]
+from .invariants import det3, inv3, invariants_C, invariants_F, volumetric
+from .registry import law as registered_law
 
 
 @dataclass(frozen=True)
@@ -177,14 +43,19 @@ class Hyperelastic:
     name: str
     params: dict = field(hash=False)
 
+    @property
+    def law(self):
+        """The registry entry of this law (:class:`~.registry.Law`)."""
+        return registered_law(self.name)
+
     # -- energies ------------------------------------------------------------------------
     def _iso_args(self) -> list[float]:
-        return [self.params[k] for k in LAWS[self.name].params]
+        return [self.params[k] for k in self.law.iso_parameters]
 
     def psi_iso_C(self, C: jnp.ndarray) -> jnp.ndarray:
         """Isochoric energy W(I1bar, I2bar) [Pa] as a function of C."""
         I1b, I2b, _ = invariants_C(C)
-        return LAWS[self.name].iso(I1b, I2b, *self._iso_args())
+        return self.law.psi(I1b, I2b, *self._iso_args())
 
     def psi_vol_C(self, C: jnp.ndarray) -> jnp.ndarray:
         """Volumetric energy (J - 1)^2 / D1 [Pa] as a function of C."""
@@ -197,7 +68,7 @@ class Hyperelastic:
     def psi(self, F: jnp.ndarray) -> jnp.ndarray:
         """Strain energy per unit reference volume [Pa] of a 3x3 F."""
         I1b, I2b, J = invariants_F(F)
-        return LAWS[self.name].iso(I1b, I2b, *self._iso_args()) + volumetric(J, self.params["D1"])
+        return self.law.psi(I1b, I2b, *self._iso_args()) + volumetric(J, self.params["D1"])
 
     # -- stresses ------------------------------------------------------------------------
     def pk2_iso(self, C: jnp.ndarray) -> jnp.ndarray:
@@ -211,7 +82,7 @@ class Hyperelastic:
     def psi_iso(self, F: jnp.ndarray) -> jnp.ndarray:
         """Isochoric energy W(I1bar, I2bar) [Pa] of a 3x3 F."""
         I1b, I2b, _ = invariants_F(F)
-        return LAWS[self.name].iso(I1b, I2b, *self._iso_args())
+        return self.law.psi(I1b, I2b, *self._iso_args())
 
     def psi_vol(self, F: jnp.ndarray) -> jnp.ndarray:
         """Volumetric energy (J - 1)^2 / D1 [Pa] of a 3x3 F."""
@@ -244,8 +115,8 @@ class Hyperelastic:
     # -- small-strain constants ----------------------------------------------------------
     @property
     def small_strain_shear_modulus(self) -> float:
-        """G = 2 (C10 + C01) [Pa] (Mooney-Rivlin; neo-Hooke, Yeoh: 2 C10)."""
-        return float(LAWS[self.name].shear(self.params))
+        """G [Pa] from the law's entry, e.g. 2 (C10 + C01) for Mooney-Rivlin."""
+        return float(self.law.small_strain_shear_modulus(**self.params))
 
     @property
     def bulk_modulus(self) -> float:
@@ -258,14 +129,14 @@ def make_hyperelastic(name: str, **params: float) -> Hyperelastic:
 
     ``make_hyperelastic("mooney-rivlin", C10=-0.0416e6, C01=1.62e6, D1=0.0257e-6)``.
     Missing or unexpected parameters, D1 <= 0 and a non-positive small-strain shear modulus are
-    rejected by name (:class:`~sealehl.errors.CaseError`). For Yeoh, C20 and C30 default to 0.
+    rejected by name (:class:`~sealehl.errors.CaseError`). A law's optional parameters (Yeoh's
+    C20 and C30) default to 0.
     """
-    law = _law(name)
+    law = registered_law(name)
     params = dict(params)
-    if name == "yeoh":
-        params.setdefault("C20", 0.0)
-        params.setdefault("C30", 0.0)
-    allowed = law.all_params
+    for k in law.optional:
+        params.setdefault(k, 0.0)
+    allowed = tuple(law.parameters)
     extra = [k for k in params if k not in allowed]
     if extra:
         raise CaseError(
@@ -288,7 +159,7 @@ def make_hyperelastic(name: str, **params: float) -> Hyperelastic:
         raise CaseError(
             f"material model {name!r} with {params}: the small-strain shear modulus "
             f"{mat.small_strain_shear_modulus!r} Pa must be positive "
-            + ("(2 (C10 + C01) > 0)" if name == "mooney-rivlin" else "(2 C10 > 0)")
+            f"({law.shear_formula} > 0)"
         )
     return mat
 
@@ -304,9 +175,8 @@ def small_strain_moduli(material) -> tuple[float, float, float, float]:
     """Small-strain (G, K, E, nu) [Pa, Pa, Pa, -] of a material.
 
     Accepts a :class:`Hyperelastic`, a :class:`~sealehl.materials.viscoelastic.Viscoelastic`
-    (its long-term, relaxed moduli: the hyperelastic parameters are the relaxed response), a
-    case ``[material]`` section (K = 2/D1 and G = 2 (C10 + C01), ABAQUS convention), or any
-    other law the solid model takes: a strain energy ``psi(F)`` (callable or ``.psi``) or a
+    (its long-term, relaxed moduli: the hyperelastic parameters are the relaxed response), or
+    any other law the solid model takes: a strain energy ``psi(F)`` (callable or ``.psi``) or a
     stateful law with ``pk1_update`` and ``init_state`` (relaxed: a very long step), whose
     moduli come from the tangent at F = I (:func:`moduli_from_tangent`).
     """
@@ -314,10 +184,6 @@ def small_strain_moduli(material) -> tuple[float, float, float, float]:
         base = getattr(material, "base", None)
         if isinstance(base, Hyperelastic):
             material = base
-        elif hasattr(material, "model_dump"):  # a case section
-            from . import from_case
-
-            return small_strain_moduli(from_case(material))
         else:
             return moduli_from_tangent(material)
     return moduli_from_G_K(material.small_strain_shear_modulus, material.bulk_modulus)

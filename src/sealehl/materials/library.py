@@ -23,7 +23,7 @@ with the reasoning (all at the rig's 20 degC):
   G'(100 Hz) / G_inf ~ 1.8: typical of NBR measured at room temperature.
 
 The series has relaxation times two per decade from 1e-10 s to 1e3 s with non-negative
-moduli from :func:`sealehl.materials.fitting.fit_prony` (relaxed modulus fixed to G_inf);
+moduli from :func:`sealehl.materials.prony_fit.fit_prony` (relaxed modulus fixed to G_inf);
 it reproduces the Cole-Cole curve within 0.2 % (storage) and 0.7 % (loss) over 1e-2..1e8 Hz.
 The table below is that fit rounded to 5 digits (a test re-derives it).
 

@@ -21,7 +21,7 @@ def _pyplot():
 def plot_hyperelastic_fit(stretch, stress, modes, fits, path: Path) -> Path:
     """Nominal stress vs engineering strain: data (markers) and each fitted law (lines).
 
-    ``fits`` are :class:`~sealehl.materials.fitting.HyperelasticFit`; the first is drawn bold.
+    ``fits`` are :class:`~sealehl.materials.hyperelastic_fit.HyperelasticFit`; the first is drawn bold.
     Returns the written path.
     """
     from .analytic import nominal_stress_compressible

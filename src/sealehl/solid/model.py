@@ -16,7 +16,7 @@ into a fixed CSR pattern (:class:`~sealehl.solid.assembly.SparsePattern`) by equ
 Everything that takes ``u`` is a pure function of arrays: nodal displacements ``u`` (N, 2) [m],
 ``state`` (pytree or None), ``dt`` [s]. Constraints and the holder are applied by a
 :class:`~sealehl.solid.holder.DofMap`; contact and film tractions are separate contributions
-(:mod:`sealehl.solid.rigid_contact`) added to the same system by the caller.
+(:mod:`sealehl.interface`) added to the same system by the caller.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The solid's reduced Newton system: elements + holder + edge pressure + rigid contact.
+"""The solid's reduced Newton system: elements + holder + edge pressure + contact forces.
 
 Residual (reduced by the :class:`~sealehl.solid.holder.DofMap`)::
 
@@ -14,9 +14,14 @@ build its own pattern from the same groups plus film blocks and reuse :meth:`con
 ``loads`` is a dict of scalars/arrays: ``normal_force`` [N], ``holder_displacement`` [m],
 ``pressure`` [Pa] (on ``pressure_edges``), ``s_rod`` [m] (rod displacement, for friction),
 ``nodal`` (N, 2) [N] dead nodal forces. Missing keys are zero.
+
+The contact is any object with the :class:`NodalContact` methods (the seal–rod one is
+:class:`sealehl.interface.asperity.RigidContact`); the solid knows nothing else of it.
 """
 
 from __future__ import annotations
+
+from typing import Protocol
 
 import numpy as np
 
@@ -25,15 +30,30 @@ from .assembly import scatter_vector
 from .holder import DofMap
 from .loads import edge_pressure_blocks
 from .model import SolidModel
-from .rigid_contact import RigidContact
 
 LOAD_KEYS = ("normal_force", "holder_displacement", "pressure", "s_rod", "nodal")
+
+
+class NodalContact(Protocol):
+    """What :class:`SolidSystem` needs of a contact acting on a set of nodes."""
+
+    #: the contact nodes (n,), in the order of the blocks' rows
+    nodes: np.ndarray
+
+    def groups(self, dofmap: DofMap) -> tuple[np.ndarray, np.ndarray]:
+        """(rows (n, 2), cols (n, k)) equation numbers of the contact blocks."""
+        ...
+
+    def blocks(self, u, X, state, s_rod):
+        """(f (n, 2) forces on the nodes, K (n, 2, k) their derivatives by the positions of
+        the ``cols`` of :meth:`groups`, new state, contact pressure (n,)) (pure JAX)."""
+        ...
 
 
 class SolidSystem:
     """Assembles r and K of the solid with its supports, loads and contact (see module doc)."""
 
-    def __init__(self, model: SolidModel, dofmap: DofMap, *, contact: RigidContact | None = None,
+    def __init__(self, model: SolidModel, dofmap: DofMap, *, contact: NodalContact | None = None,
                  pressure_edges: np.ndarray | None = None):
         self.model = model
         self.dofmap = dofmap
@@ -126,7 +146,7 @@ class SolidSystem:
         return r, self.pattern.csr(data), aux
 
     def static_fun(self, loads_of_lambda, state=None, dt=0.0, cstate=None):
-        """``fun(z, lam)`` for :func:`~sealehl.solid.newton.solve_static`; loads_of_lambda(lam)."""
+        """``fun(z, lam)`` for :func:`~sealehl.solver.static.solve_static`; loads_of_lambda(lam)."""
         return lambda z, lam: self(z, loads_of_lambda(lam), state, dt, cstate)
 
     def mass(self):

@@ -1,78 +1,40 @@
-"""Newton's method with sparse direct solves, and banded Jacobians from colored JVPs.
+"""Newton's method: one iteration, two convergence tests, a pluggable linear solver.
 
-The residual functions of sealehl are JAX functions; their Jacobians come from automatic
-differentiation. For banded couplings (the film: each node talks to its neighbours) the
-Jacobian is recovered from ``lower + upper + 1`` Jacobian–vector products with "colored"
-seed vectors (columns that never share a row are probed together) and assembled sparse.
+A problem is a callable ``fun(z) -> (r, J)`` or ``(r, J, aux)``: the residual r (n,), its
+Jacobian J (scipy sparse, or dense with :class:`~sealehl.solver.linear.DenseLU`) and anything
+else the caller wants back from the converged iterate (the material state, the contact state).
+Each step solves ``J dz = -r`` with the linear solver (:mod:`sealehl.solver.linear`: SuperLU,
+pardiso or dense LU) and applies a backtracking line search (:class:`LineSearch`). Convergence
+is one of two tests:
+
+- :class:`ResidualNorm` (the solid): ``||r||_2 <= atol + rtol * r_scale`` with ``r_scale`` the
+  norm of the first residual unless given. As the residual of stiff (nearly incompressible,
+  penalty) systems has a round-off floor, an iterate is also accepted when the last correction
+  is below ``xtol * ||z||_inf`` and the residual has dropped by ``sqrt(rtol)``; and when ``aux``
+  is a dict with ``"force_scale"`` (the norm of the element forces, i.e. the load level), the
+  target is never below ``floor * force_scale``: relative to the load, not only to the first
+  residual of the step, which after a good predictor may itself be near round-off. Checked on
+  the start too (a converged start takes no iteration).
+- :class:`ScaledIncrement` (the film and the coupled seal): unknowns are measured in units of
+  ``increment_scale`` and residual rows in units of ``residual_scale``, and the linear system
+  is solved in those units (equilibrated). Converged when the scaled increment
+  ``max |dz / increment_scale|`` is below ``tolerance`` (that increment is applied whole) or, if
+  ``residual_scale`` is given, when every scaled residual row is.
+
+A linear solve that fails (a singular matrix) or gives a non-finite increment ends the
+iteration as not converged, as does a non-finite residual.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
-from .._jax import jax, jnp
 from ..errors import ConvergenceError
-
-
-def color_seeds(n: int, lower: int, upper: int) -> np.ndarray:
-    """Seed vectors (ncolors, n) for a banded Jacobian: column j belongs to color j mod ncolors."""
-    ncolors = lower + upper + 1
-    return (np.arange(n)[None, :] % ncolors == np.arange(ncolors)[:, None]).astype(float)
-
-
-def banded_entries(n: int, lower: int, upper: int) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, cols) of the entries that the products ``J @ seeds[c]`` hold, flattened in the
-    order of ``jvps.ravel()`` (shape (ncolors, n)); -1 where a product row has no entry.
-
-    Row i depends only on columns ``i - lower .. i + upper``; in that window exactly one
-    column has each color, so ``jvps[c, i]`` is that single entry.
-    """
-    ncolors = lower + upper + 1
-    i = np.arange(n)
-    c = np.arange(ncolors)[:, None]
-    j = i - lower + ((c - (i - lower)) % ncolors)
-    ok = (j >= 0) & (j < n) & (j <= i + upper)
-    rows = np.where(ok, i, -1)
-    return rows.ravel(), np.where(ok, j, -1).ravel()
-
-
-def decompress_banded(jvps: np.ndarray, lower: int, upper: int) -> sp.csr_matrix:
-    """Assemble the sparse Jacobian from the products ``jvps[c] = J @ seeds[c]``
-    (see :func:`banded_entries`)."""
-    jvps = np.asarray(jvps)
-    n = jvps.shape[1]
-    rows, cols = banded_entries(n, lower, upper)
-    ok = rows >= 0
-    return sp.csr_matrix((jvps.ravel()[ok], (rows[ok], cols[ok])), shape=(n, n))
-
-
-def equilibrated(jac, row_scale: np.ndarray, col_scale: np.ndarray) -> sp.csc_matrix:
-    """``diag(1 / row_scale) @ jac @ diag(col_scale)`` in CSC form, scaling the stored entries
-    in place of two sparse products."""
-    A = sp.csr_matrix(jac)
-    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
-    data = A.data * (1.0 / row_scale)[rows] * col_scale[A.indices]
-    return sp.csr_matrix((data, A.indices, A.indptr), shape=A.shape).tocsc()
-
-
-def residual_and_jvps(fun: Callable, z, seeds):
-    """``fun(z)`` and the Jacobian–vector products with each seed (JAX-traceable: jit it)."""
-    r = fun(z)
-    jvps = jax.vmap(lambda s: jax.jvp(fun, (z,), (s,))[1])(seeds)
-    return r, jvps
-
-
-def banded_jacobian(fun: Callable, z, lower: int, upper: int) -> sp.csr_matrix:
-    """Sparse Jacobian of ``fun`` at ``z`` for a square map whose row i depends only on
-    ``z[i - lower : i + upper + 1]``, from ``lower + upper + 1`` forward-mode products."""
-    z = jnp.asarray(z)
-    _, jvps = residual_and_jvps(fun, z, jnp.asarray(color_seeds(z.shape[0], lower, upper)))
-    return decompress_banded(jvps, lower, upper)
+from .linear import LinearSolver, SparseLU
 
 
 @dataclass
@@ -84,29 +46,160 @@ class NewtonResult:
     residual_norm: float
     converged: bool
     aux: object = None
+    history: list[float] = field(default_factory=list)  # the residual norm of every iterate
+
+
+@dataclass(frozen=True)
+class LineSearch:
+    """Backtracking on the residual 2-norm: the full step first; while
+    ``||r(z + a dz)|| > (1 - 1e-4 a) ||r(z)||`` (or not finite) ``a`` is halved, at most
+    ``max_halvings`` times. ``keep``: the ``"best"`` trial (smallest residual) or the
+    ``"last"`` one. ``enabled=False``: the full step always. ``nan_is_worst``: a NaN residual
+    norm ranks below every finite one; False (the film's Newton, as it always did): a NaN full
+    step stays the best trial, so the iteration fails and the step controller cuts the step."""
+
+    max_halvings: int = 8
+    keep: str = "best"
+    enabled: bool = True
+    nan_is_worst: bool = True
+
+    def __post_init__(self) -> None:
+        if self.keep not in ("best", "last"):
+            raise ValueError(f"LineSearch.keep = {self.keep!r}; allowed: 'best', 'last'")
+
+
+#: The line search of the film's and the seal's Newton: down to 1/128, a NaN full step fails.
+SCALED_LINE_SEARCH = LineSearch(max_halvings=7, nan_is_worst=False)
+
+
+@dataclass(frozen=True)
+class ResidualNorm:
+    """Converged when ``||r|| <= max(atol + rtol * r_scale, floor * aux["force_scale"])`` or
+    on the round-off floor (see the module docstring)."""
+
+    rtol: float = 1e-9
+    atol: float = 0.0
+    r_scale: float | None = None
+    xtol: float = 1e-13
+    floor: float = 1e-10
+
+    checks_start = True
+
+    def default_linear(self) -> LinearSolver:
+        return SparseLU()  # tuned SuperLU
+
+    def default_line_search(self) -> LineSearch:
+        return LineSearch()
+
+    def system(self, jac, r):
+        """The linear system as solved: J itself (``dz = -J^-1 r``)."""
+        return jac, r, None
+
+    def start(self, rn: float) -> float:
+        """The residual scale of this solve."""
+        return rn if self.r_scale is None else float(self.r_scale)
+
+    def target(self, scale: float, aux) -> float:
+        fs = aux.get("force_scale", 0.0) if isinstance(aux, dict) else 0.0
+        return max(self.atol + self.rtol * scale, self.floor * float(fs))
+
+    def converged(self, scale, z, r, rn, aux, step, small) -> bool:
+        return bool(np.isfinite(rn) and (rn <= self.target(scale, aux) or (
+            step <= self.xtol * np.max(np.abs(z)) and rn <= np.sqrt(self.rtol) * scale)))
+
+    def small_increment(self, dz) -> bool:
+        return False
+
+    def failure(self, max_iterations: int, scale, rn, aux) -> str:
+        return (f"Newton did not converge in {max_iterations} iterations "
+                f"(|r| = {rn:.3e}, target {self.target(scale, aux):.3e})")
+
+
+@dataclass(frozen=True)
+class ScaledIncrement:
+    """Converged when ``max |dz / increment_scale| <= tolerance`` or every
+    ``|r_i| / residual_scale_i <= tolerance``; the system is equilibrated by both scales."""
+
+    increment_scale: np.ndarray | float = 1.0
+    residual_scale: np.ndarray | float | None = None
+    tolerance: float = 1e-9
+
+    checks_start = False
+
+    def default_linear(self) -> LinearSolver:
+        return SparseLU(tuned=False)  # SuperLU's defaults, the factorisation of spsolve
+
+    def default_line_search(self) -> LineSearch:
+        return SCALED_LINE_SEARCH
+
+    def start(self, rn: float) -> None:
+        return None
+
+    def scales(self, n: int):
+        scale = np.broadcast_to(np.asarray(self.increment_scale, dtype=float), (n,))
+        rscale = (None if self.residual_scale is None
+                  else np.broadcast_to(np.asarray(self.residual_scale, dtype=float), (n,)))
+        return scale, rscale
+
+    def system(self, jac, r):
+        """``diag(1/rs) J diag(s)`` and ``r / rs``; ``dz = -s * x``."""
+        scale, rscale = self.scales(len(r))
+        rs = np.ones_like(r) if rscale is None else rscale
+        return equilibrated(jac, rs, scale), r / rs, scale
+
+    def small_increment(self, dz) -> bool:
+        scale, _ = self.scales(len(dz))
+        return float(np.max(np.abs(dz / scale))) <= self.tolerance
+
+    def converged(self, scale, z, r, rn, aux, step, small) -> bool:
+        _, rscale = self.scales(len(z))
+        return small or (rscale is not None
+                         and float(np.max(np.abs(r) / rscale)) <= self.tolerance)
+
+    def failure(self, max_iterations: int, scale, rn, aux) -> str:
+        return f"Newton did not converge in {max_iterations} iterations (residual norm {rn:.3e})"
+
+
+def equilibrated(jac, row_scale: np.ndarray, col_scale: np.ndarray) -> sp.csc_matrix:
+    """``diag(1 / row_scale) @ jac @ diag(col_scale)`` in CSC form, scaling the stored entries
+    in place of two sparse products."""
+    A = sp.csr_matrix(jac)
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    data = A.data * (1.0 / row_scale)[rows] * col_scale[A.indices]
+    return sp.csr_matrix((data, A.indices, A.indptr), shape=A.shape).tocsc()
+
+
+def residual_norm_options(**kw) -> dict:
+    """Keywords for :func:`newton` from flat ones: the fields of :class:`ResidualNorm`
+    (``rtol``, ``atol``, ...) become its test, the others pass through."""
+    names = {f.name for f in fields(ResidualNorm)}
+    test = ResidualNorm(**{k: kw.pop(k) for k in list(kw) if k in names})
+    return {"test": test, **kw}
 
 
 def newton(
-    fun: Callable[[np.ndarray], tuple],
+    fun: Callable,
     z0: np.ndarray,
     *,
-    increment_scale: np.ndarray | float = 1.0,
-    residual_scale: np.ndarray | float | None = None,
-    tolerance: float = 1e-9,
-    max_iterations: int = 25,
-    line_search: bool = True,
-    raise_on_failure: bool = True,
+    test: ResidualNorm | ScaledIncrement | None = None,
+    linear: LinearSolver | None = None,
+    line_search: LineSearch | None = None,
+    max_iterations: int = 30,
+    raise_on_failure: bool = False,
     verbose: bool = False,
 ) -> NewtonResult:
-    """Solve ``R(z) = 0`` by Newton's method with an equilibrated sparse LU and a line search.
+    """Solve ``r(z) = 0`` from ``z0`` (see the module docstring).
 
-    ``fun(z)`` returns ``(r, J)`` or ``(r, J, aux)`` (J sparse). Unknowns are measured in units
-    of ``increment_scale`` and residual rows in units of ``residual_scale``; the linear system
-    is solved in those units (equilibrated). Converged when the scaled increment
-    ``max |dz / increment_scale|`` is below ``tolerance`` (that increment is applied) or, if
-    ``residual_scale`` is given, when every scaled residual row is. The line search halves the
-    step (down to 1/128) while the residual 2-norm does not decrease and keeps the best trial.
+    ``test``: the convergence test (default :class:`ResidualNorm`); ``linear``: the linear
+    solver (:class:`~sealehl.solver.linear.SparseLU`; default: tuned SuperLU for
+    :class:`ResidualNorm`, SuperLU's defaults for :class:`ScaledIncrement`); ``line_search``
+    (default: :class:`LineSearch` for :class:`ResidualNorm`, :data:`SCALED_LINE_SEARCH` for
+    :class:`ScaledIncrement`). ``raise_on_failure``: raise :class:`ConvergenceError` in
+    place of returning a result with ``converged=False``.
     """
+    test = ResidualNorm() if test is None else test
+    lu = test.default_linear() if linear is None else linear
+    ls = test.default_line_search() if line_search is None else line_search
 
     def call(z):
         out = fun(z)
@@ -114,44 +207,48 @@ def newton(
 
     z = np.array(z0, dtype=float)
     r, jac, aux = call(z)
-    rnorm = float(np.linalg.norm(r))
-    scale = np.broadcast_to(np.asarray(increment_scale, dtype=float), z.shape)
-    rscale = (None if residual_scale is None
-              else np.broadcast_to(np.asarray(residual_scale, dtype=float), z.shape))
+    rn = float(np.linalg.norm(r))
+    scale = test.start(rn)
+    hist = [rn]
+    step = np.inf
+    if test.checks_start and test.converged(scale, z, r, rn, aux, step, False):
+        return NewtonResult(z, 0, rn, True, aux, hist)
     for it in range(1, max_iterations + 1):
-        if not np.all(np.isfinite(r)):
+        if not (np.isfinite(rn) and np.all(np.isfinite(r))):
             break
+        A, b, col = test.system(jac, r)
         try:
-            rs = np.ones_like(z) if rscale is None else rscale
-            dz = -scale * spla.spsolve(equilibrated(jac, rs, scale), r / rs)
+            lu.factor(A)
+            x = lu.solve(b)
         except RuntimeError:
             break
+        dz = -x if col is None else -col * x
         if not np.all(np.isfinite(dz)):
             break
-        small = float(np.max(np.abs(dz / scale))) <= tolerance
-        step, best = 1.0, None
-        while True:
-            trial = z + step * dz
-            rt, jt, at = call(trial)
+        small = test.small_increment(dz)
+        a, best = 1.0, None
+        for _ in range(ls.max_halvings + 1):
+            zt = z + a * dz
+            rt, jt, at = call(zt)
             rtn = float(np.linalg.norm(rt))
-            if best is None or (np.isfinite(rtn) and rtn < best[3]):
-                best = (trial, rt, jt, rtn, at)
-            if (small or not line_search or step < 1e-2
-                    or (np.isfinite(rtn) and rtn <= (1.0 - 1e-4 * step) * rnorm)):
+            if ls.nan_is_worst and not np.isfinite(rtn):
+                rtn = np.inf
+            trial = (zt, rt, jt, rtn, at)
+            if best is None or rtn < best[3]:
+                best = trial
+            if small or not ls.enabled or rtn <= (1.0 - 1e-4 * a) * rn:
                 break
-            step *= 0.5
-        z, r, jac, rnorm, aux = best
-        if rscale is not None and float(np.max(np.abs(r) / rscale)) <= tolerance:
-            small = True
+            a *= 0.5
+        chosen = best if ls.keep == "best" else trial
+        step = float(np.max(np.abs(chosen[0] - z)))
+        z, r, jac, rn, aux = chosen
+        hist.append(rn)
         if verbose:
-            print(f"  newton {it}: |r| = {rnorm:.3e}, step {step:.3g}, "
-                  f"max |dz|/scale = {np.max(np.abs(dz) / scale):.3e} "
-                  f"at {int(np.argmax(np.abs(dz) / scale))}")
-        if small:
-            return NewtonResult(z, it, rnorm, True, aux)
-    result = NewtonResult(z, max_iterations, rnorm, False, aux)
+            dzs = np.abs(dz) if col is None else np.abs(dz) / col
+            print(f"  newton {it}: |r| = {rn:.3e}, step {a:.3g}, "
+                  f"max |dz|/scale = {np.max(dzs):.3e} at {int(np.argmax(dzs))}")
+        if test.converged(scale, z, r, rn, aux, step, small):
+            return NewtonResult(z, it, rn, True, aux, hist)
     if raise_on_failure:
-        raise ConvergenceError(
-            f"Newton did not converge in {max_iterations} iterations (residual norm {rnorm:.3e})"
-        )
-    return result
+        raise ConvergenceError(test.failure(max_iterations, scale, rn, aux))
+    return NewtonResult(z, max_iterations, rn, False, aux, hist)

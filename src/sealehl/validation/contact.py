@@ -2,7 +2,7 @@
 
 The FFT-BEM reference (``data/persson_bem_reference.csv``) is an exact elastic rough-contact
 solution (tamaas 2.9.0, Polonsky–Keer) on periodic self-affine surfaces made by
-:func:`sealehl.contact.psd.synthesize_surface`; :func:`compute_bem_reference` regenerates it
+:func:`sealehl.contact.surfaces.synthesize_surface`; :func:`compute_bem_reference` regenerates it
 (``python -m sealehl.validation.contact``, needs the ``test`` extra). The cases here compare
 against the stored numbers, so ``sealehl validate`` does not need tamaas;
 ``tests/verification/test_contact_bem.py`` re-solves a smaller surface with tamaas live.
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..contact import persson, psd, rubber_friction
+from ..contact import persson, psd, rubber_friction, surfaces
 from . import Check, verification_case
 
 #: Surfaces of the BEM reference: unit box, E* = 1, modes in units of 2π/L.
@@ -43,7 +43,7 @@ def bem_model_psd(n: int, q1_modes: int | None = None) -> psd.PSD:
 
 def realized_psd(h: np.ndarray, size: float, q0: float, q1: float) -> psd.PSD:
     """The spectrum of one surface, binned 10 per decade inside [q0, q1] (end bins extended)."""
-    qb, cb = psd.psd_from_topography(h, size, per_decade=10)
+    qb, cb = surfaces.psd_from_topography(h, size, per_decade=10)
     keep = (qb > q0 * 1.001) & (qb < q1 * 0.999) & (cb > 0)
     q = np.r_[q0, qb[keep], q1]
     C = np.r_[cb[keep][0], cb[keep], cb[keep][-1]]
@@ -82,7 +82,7 @@ def compute_bem_reference(n: int = 512, seeds: tuple[int, ...] = (0, 1)) -> list
     model = bem_model_psd(n)
     rows = []
     for seed in seeds:
-        h = psd.synthesize_surface(model, n, s["size"], seed)
+        h = surfaces.synthesize_surface(model, n, s["size"], seed)
         p = bem_pressures(model, s["E_star"])
         gaps, areas = bem_solve(h, s["size"], p, s["E_star"])
         rows += [{"seed": seed, "n": n, "pressure": pi, "mean_gap": g, "area": a}
@@ -108,14 +108,14 @@ def persson_vs_bem(rows: list[dict], gamma: float = persson.DEFAULT_GAMMA,
     """Add Persson's separation and area (from each surface's own spectrum) to BEM rows."""
     s = BEM_SETUP
     out = []
-    surfaces: dict[tuple[int, int], psd.PSD] = {}
+    spectra: dict[tuple[int, int], psd.PSD] = {}
     for r in rows:
         key = (r["seed"], r["n"])
-        if key not in surfaces:
+        if key not in spectra:
             model = bem_model_psd(r["n"])
-            h = psd.synthesize_surface(model, r["n"], s["size"], r["seed"])
-            surfaces[key] = realized_psd(h, s["size"], model.q0, model.q1)
-        real = surfaces[key]
+            h = surfaces.synthesize_surface(model, r["n"], s["size"], r["seed"])
+            spectra[key] = realized_psd(h, s["size"], model.q0, model.q1)
+        real = spectra[key]
         u = float(persson.mean_separation(real, r["pressure"], s["E_star"], gamma, form)[0])
         a = float(persson.area_ratio(real, r["pressure"], s["E_star"]))
         out.append({**r, "persson_gap": u, "persson_area": a})
@@ -173,13 +173,13 @@ def synthesized_spectrum() -> Check:
     """
     n, size = 512, 1.0
     model = bem_model_psd(n)
-    h = psd.synthesize_surface(model, n, size, seed=3)
+    h = surfaces.synthesize_surface(model, n, size, seed=3)
     hq = np.fft.fft2(h) / n**2
     k = 2 * math.pi * np.fft.fftfreq(n, size / n)
     Q = np.hypot(k[:, None], k[None, :])
     inside = (Q >= model.q0) & (Q <= model.q1)
     ratio = (size / (2 * math.pi)) ** 2 * np.abs(hq[inside]) ** 2 / model(Q[inside])
-    q_bin, r_bin = psd._log_bins(Q[inside], ratio, model.q0, model.q1 * 1.0001, 10,
+    q_bin, r_bin = surfaces._log_bins(Q[inside], ratio, model.q0, model.q1 * 1.0001, 10,
                                  min_count=200)
     dev = np.abs(r_bin - 1.0)
     return Check("contact: spectrum of a synthesized surface", float(dev.max()), 0.0, 0.25,

@@ -112,12 +112,13 @@ def steady_films(speeds=SETUP["speeds"], contact_element_size=SETUP["contact_ele
 def moes_table(speeds=SETUP["speeds"], contact_element_size=SETUP["contact_element_size"],
                normal_force=SETUP["normal_force"]) -> list[dict]:
     """One row per speed: simulated films [m] and the references (Moes, half-space)."""
+    from ..build.material import material_for_case
     from ..film.ehl_formulas import moes_central_film, moes_groups, reduced_modulus
     from ..film.ehl_line import solve_isoviscous_line
     from ..materials import small_strain_moduli
 
     case, states = steady_films(speeds, contact_element_size, normal_force)
-    _, _, E, nu = small_strain_moduli(case.material)
+    _, _, E, nu = small_strain_moduli(material_for_case(case.material))
     Ep = reduced_modulus(E, nu)  # rigid rod: 2 E / (1 - nu^2)
     R, w, eta = case.geometry.diameter / 2, normal_force / case.geometry.width, case.lubricant.eta
     rows = []

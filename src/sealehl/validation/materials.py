@@ -128,7 +128,7 @@ def dt_order() -> Check:
 def fit_recovery() -> list[Check]:
     """Compressible Mooney-Rivlin fit to exact synthetic 3-mode data returns the constants."""
     from ..materials.analytic import nominal_stress_compressible
-    from ..materials.fitting import fit_hyperelastic
+    from ..materials.hyperelastic_fit import fit_hyperelastic
 
     lam, P, modes = [], [], []
     for m, l in (("uniaxial", np.linspace(0.7, 2.0, 14)), ("biaxial", np.linspace(1.05, 1.5, 8)),
@@ -151,7 +151,7 @@ def drucker_limit() -> Check:
     """Equibiaxial Drucker limit of the paper's law: AD bisection vs a finite-difference root."""
     from scipy.optimize import brentq
 
-    from ..materials.fitting import drucker_stability
+    from ..materials.drucker import drucker_stability
 
     def fd_min_eig(lam, h=1e-4):
         def w(e):
@@ -177,7 +177,7 @@ def drucker_limit() -> Check:
 @verification_case("material-prony-fit")
 def prony_fit() -> Check:
     """nnls Prony fit of a master curve made from a known on-grid series returns its moduli."""
-    from ..materials.fitting import fit_prony, prony_moduli
+    from ..materials.prony_fit import fit_prony, prony_moduli
 
     tau = np.logspace(-6, 2, 9)
     E = np.array([5, 20, 40, 30, 10, 4, 2, 1, 0.5]) * 1e6

@@ -10,12 +10,12 @@ from functools import cache
 
 import numpy as np
 
+from ..interface import RigidContact, RigidRod, default_hard_wall
 from ..materials.hyperelastic import make_hyperelastic
 from ..solid.holder import DofMap, Holder
 from ..solid.model import SolidModel
-from ..solid.newton import solve_static
-from ..solid.rigid_contact import RigidContact, RigidRod, default_hard_wall
 from ..solid.system import SolidSystem
+from ..solver.static import solve_static
 from . import Check, verification_case
 from ._solid_meshes import quarter_annulus, quarter_disk, rectangle
 

@@ -9,8 +9,8 @@ import time
 import pytest
 
 import sealehl
-from sealehl.budget import estimate_work
 from sealehl.build import build_model, mesh_for_case
+from sealehl.build.budget import estimate_work
 from sealehl.errors import BareNumberWarning, CaseError
 
 LIP = ('geometry={kind="lip", points=[["-2 mm", "0.6 mm"], ["0 mm", "0 mm"], ["1 mm", "0.5 mm"],'
@@ -89,7 +89,7 @@ def test_bare_lengths_in_millimetre_range_warn_and_si_strings_do_not(recwarn):
 
 
 def test_a_mesh_beyond_the_machine_memory_is_refused(monkeypatch):
-    from sealehl import budget
+    from sealehl.build import budget
 
     monkeypatch.setattr(budget, "physical_memory", lambda: 1e9)  # a 1 GB machine
     budget.check_work(sealehl.load_case("test_rig"))  # 461 cells: ~0.75 GB fits

@@ -3,6 +3,7 @@
 import pytest
 
 from sealehl import CaseError, load_case
+from sealehl.build.motion import end_time
 from sealehl.case import case_from_dict, parse_override
 from sealehl.units import to_si
 
@@ -95,7 +96,7 @@ def test_override_replaces_a_whole_section_to_switch_its_kind():
                                           ('motion={kind="sine", amplitude="5 mm/s", '
                                            'frequency="2 Hz", cycles=1}')])
     assert case.rod.roughness == "smooth" and case.rod.hurst is None
-    assert case.motion.kind == "sine" and case.end_time == pytest.approx(0.5, rel=1e-12)
+    assert case.motion.kind == "sine" and end_time(case) == pytest.approx(0.5, rel=1e-12)
     with pytest.raises(CaseError, match="section.key"):
         load_case("test_rig", ["rod=smooth"])
 

@@ -11,7 +11,7 @@ terminal summary line of each fuzz test.
 
 ``build_model`` meshes with gmsh: it is only called for cases whose sizes are sane (lengths up
 to 0.1 m and at most a few hundred elements across, see :func:`_cheap`); absurd-but-valid sizes
-are refused by the work-size guard (sealehl.budget), tested in tests/unit/case/test_budget.py.
+are refused by the work-size guard (sealehl.build.budget), tested in tests/unit/case/test_budget.py.
 """
 
 from __future__ import annotations
@@ -34,13 +34,14 @@ from hypothesis import strategies as st
 
 from sealehl import case as case_mod
 from sealehl.case import bundled_case_path, case_from_dict, load_case
+from sealehl.case.messages import walk_model
 from sealehl.errors import BareNumberWarning, CaseError
 
 BASES = {name: tomllib.loads(bundled_case_path(f"{name}.toml").read_text(encoding="utf-8"))
          for name in ("test_rig", "journal_wedge")}
 SECTIONS = [k for k in case_mod.Case.model_fields if k != "title"]
 #: Every key of each section (geometry: of all kinds), the keys the mutations pick from.
-KEYS = {name: sorted(case_mod._walk_model(case_mod.Case, (name,)).model_fields)
+KEYS = {name: sorted(walk_model(case_mod.Case, (name,)).model_fields)
         for name in SECTIONS if name != "geometry"}
 KEYS["geometry"] = sorted({k for m in case_mod.GEOMETRY_KINDS.values() for k in m.model_fields})
 

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from sealehl.build.contact import ground_steel_psd, read_profile_psd, read_psd_csv
 from sealehl.contact import psd as P
-from sealehl.contact.from_case import ground_steel_psd, read_profile_psd, read_psd_csv
+from sealehl.contact import surfaces as S
 from sealehl.errors import CaseError
 
 GROUND = {"hurst": 0.8, "q0": 1e4, "q_roll_off": 1e5, "q1": 1e8}
@@ -71,7 +72,7 @@ def test_synthesized_surface_spectrum_matches_the_model():
     assert check.passed, check.description
     # and its rms height is the model's within the scatter of ~60 long-wavelength modes
     model = P.self_affine(0.8, 2 * math.pi, 16 * math.pi, 128 * math.pi, rms_height=1.0)
-    h = P.synthesize_surface(model, 256, 1.0, seed=5)
+    h = S.synthesize_surface(model, 256, 1.0, seed=5)
     assert h.std() == pytest.approx(1.0, rel=0.15)
 
 
@@ -79,10 +80,10 @@ def test_surface_topography_convention_is_two_pi_squared():
     # SurfaceTopography's isotropic PSD of the same map is (2π)² × Persson's C (DESIGN §6)
     ST = pytest.importorskip("SurfaceTopography")
     model = P.self_affine(0.8, 2 * math.pi, 16 * math.pi, 128 * math.pi, rms_height=1.0)
-    h = P.synthesize_surface(model, 256, 1.0, seed=1)
+    h = S.synthesize_surface(model, 256, 1.0, seed=1)
     topo = ST.Topography(h, physical_sizes=(1.0, 1.0), periodic=True)
     q_st, c_st = topo.power_spectrum_from_area(nb_points_per_decade=5)
-    q_me, c_me = P.psd_from_topography(h, 1.0, per_decade=5, min_count=100)
+    q_me, c_me = S.psd_from_topography(h, 1.0, per_decade=5, min_count=100)
     ok = np.isfinite(c_st) & (q_st > 30) & (q_st < 350)
     # compare on the model (binning differs): both ratios to the model within 20 % scatter
     r_st = np.mean(c_st[ok] / (2 * math.pi) ** 2 / model(q_st[ok]))
@@ -97,9 +98,9 @@ def test_line_scans_give_the_2d_spectrum():
     n = 1024
     model = P.self_affine(0.8, 2 * math.pi * 2, 2 * math.pi * 16, 2 * math.pi * 256,
                           rms_height=1.0)
-    h = P.synthesize_surface(model, n, 1.0, seed=2)
+    h = S.synthesize_surface(model, n, 1.0, seed=2)
     x = np.arange(n) / n
-    spectra = [P.psd_from_profile(x, h[i], per_decade=8) for i in range(0, n, 16)]
+    spectra = [S.psd_from_profile(x, h[i], per_decade=8) for i in range(0, n, 16)]
     q = spectra[0][0]
     c1 = np.mean([c for _, c in spectra], axis=0)
     c2 = P.psd_1d_to_2d(q, c1)
@@ -151,7 +152,7 @@ def test_topography_file_through_surface_topography(tmp_path):
     L = 1e-3
     model = P.self_affine(0.8, 2 * math.pi / L, 16 * math.pi / L, 128 * math.pi / L,
                           rms_height=1e-6)
-    h = P.synthesize_surface(model, 256, L, seed=1)
+    h = S.synthesize_surface(model, 256, L, seed=1)
     f = tmp_path / "topo.x3p"
     ST.Topography(h, physical_sizes=(L, L), unit="m", periodic=False).to_x3p(str(f))
     got = read_profile_psd(f)
@@ -166,7 +167,7 @@ def test_surface_topography_line_scan_convention_is_two_pi():
     ST = pytest.importorskip("SurfaceTopography")
     n, L = 4096, 1e-3
     z = np.cumsum(np.random.default_rng(0).standard_normal(n)) * 1e-8
-    q_me, c_me = P.psd_from_profile(np.arange(n) * L / n, z, per_decade=5)
+    q_me, c_me = S.psd_from_profile(np.arange(n) * L / n, z, per_decade=5)
     scan = ST.UniformLineScan(z, physical_sizes=L, unit="m", periodic=False).detrend("height")
     q_st, c_st = scan.power_spectrum_from_profile(nb_points_per_decade=5)
     ok = np.isfinite(c_st) & (q_st > 0)

@@ -5,7 +5,7 @@ import pytest
 
 from sealehl._jax import jax, jnp
 from sealehl.film import reynolds as rey
-from sealehl.solver.newton import banded_jacobian
+from sealehl.solver.jacobians import banded_jacobian
 
 PARAMS = rey.FilmParameters(eta=0.1, p_inlet=2e5, p_outlet=0.0, p_cav=0.0, p_ref=1e6)
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from sealehl._jax import jnp
+from sealehl.build.contact import ground_steel_psd
 from sealehl.contact import CappedWall
-from sealehl.contact.from_case import ground_steel_psd
 from sealehl.contact.persson import contact_table
 from sealehl.film import reynolds as rey
 from sealehl.interface import FilmInterface, InterfaceConstants, InterfaceInputs, pack

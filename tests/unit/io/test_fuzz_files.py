@@ -328,7 +328,7 @@ def _api(folder: Path, build, field: str, name: str) -> str:
 
 
 def _motion(folder: Path, content: bytes, name: str) -> str:
-    from sealehl.motion_from_case import motion_for_case
+    from sealehl.build.motion import motion_for_case
 
     name = _write(folder, name, content, ".csv")
     case_file = _case_file(folder, {**SLIDER, "motion": {"kind": "csv", "file": name}})
@@ -343,7 +343,7 @@ def _motion(folder: Path, content: bytes, name: str) -> str:
 
 
 def _rod(folder: Path, content: bytes, name: str, key: str) -> str:
-    from sealehl.contact.from_case import contact_table_for_case
+    from sealehl.build.contact import contact_table_for_case
 
     name = _write(folder, name, content, ".csv")
     kind = "psd-file" if key == "psd_file" else "profile-file"
@@ -508,7 +508,7 @@ def _motion_case(tmp_path: Path, name: str = "v.csv") -> Path:
 
 
 def _read_motion(tmp_path: Path, content: bytes):
-    from sealehl.motion_from_case import motion_for_case
+    from sealehl.build.motion import motion_for_case
 
     (tmp_path / "v.csv").write_bytes(content)
     return motion_for_case(load_case(_motion_case(tmp_path)).motion)
@@ -547,11 +547,11 @@ def test_motion_csv_utf8_bom_and_crlf_are_read(tmp_path):
 def test_nul_in_a_file_name_names_the_field(tmp_path):
     # was ValueError: embedded null byte (from Path.resolve in load_case)
     # (refused by the case schema, or else by the reader)
-    from sealehl.motion_from_case import motion_for_case
+    from sealehl.build.motion import motion_for_case
 
     with pytest.raises(CaseError, match=r"motion.file = 'v\\x00.csv': .*NUL"):
         motion_for_case(load_case(_motion_case(tmp_path, "v\x00.csv")).motion)
-    from sealehl.tables import read_table
+    from sealehl.io.tables import read_table
 
     with pytest.raises(CaseError, match=r"rod.psd_file = '.*p\\x00.csv': a file name cannot "
                                         r"contain a NUL byte"):
@@ -559,7 +559,7 @@ def test_nul_in_a_file_name_names_the_field(tmp_path):
 
 
 def _rod_case(tmp_path: Path, key: str, content: bytes, name: str = "r.csv"):
-    from sealehl.contact.from_case import contact_table_for_case
+    from sealehl.build.contact import contact_table_for_case
 
     (tmp_path / name).write_bytes(content)
     kind = "psd-file" if key == "psd_file" else "profile-file"
@@ -658,7 +658,8 @@ def test_material_fit_data_ranges(tmp_path, rows, match):
 
 
 def test_fit_api_refuses_non_finite_and_overflowing_data():
-    from sealehl.materials.fitting import fit_hyperelastic, fit_prony
+    from sealehl.materials.hyperelastic_fit import fit_hyperelastic
+    from sealehl.materials.prony_fit import fit_prony
 
     with pytest.raises(CaseError, match="stretches must lie in"):
         fit_hyperelastic([1.1, 1e200], [1e5, 2e5], "uniaxial")
@@ -728,6 +729,6 @@ def test_a_fifo_or_device_is_not_a_regular_file(tmp_path):
 
 
 def _read_motion_file_only(tmp_path: Path):
-    from sealehl.motion_from_case import motion_for_case
+    from sealehl.build.motion import motion_for_case
 
     return motion_for_case(load_case(_motion_case(tmp_path)).motion)

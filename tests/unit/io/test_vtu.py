@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sealehl.geometry import rectangle_mesh
-from sealehl.vtu import VTUSeries, stress_cell_data, write_vtu_series
+from sealehl.io.vtu import VTUSeries, stress_cell_data, write_vtu_series
 
 
 @pytest.fixture(scope="module")

@@ -10,16 +10,9 @@ import pytest
 from sealehl.errors import CaseError
 from sealehl.materials import make_hyperelastic
 from sealehl.materials.analytic import nominal_stress_compressible
-from sealehl.materials.fitting import (
-    drucker_min_eigenvalue,
-    drucker_stability,
-    fit_hyperelastic,
-    fit_prony,
-    nominal_stress_incompressible,
-    prony_moduli,
-    read_dma_csv,
-    read_stress_stretch_csv,
-)
+from sealehl.materials.drucker import drucker_min_eigenvalue, drucker_stability
+from sealehl.materials.fit_data import read_dma_csv, read_stress_stretch_csv
+from sealehl.materials.hyperelastic_fit import fit_hyperelastic, nominal_stress_incompressible
 from sealehl.materials.library import (
     NBR70_G,
     NBR70_TAU,
@@ -27,6 +20,7 @@ from sealehl.materials.library import (
     nbr70_long_term_shear_modulus,
     nbr70_master_curve,
 )
+from sealehl.materials.prony_fit import fit_prony, prony_moduli
 
 PAPER = {"C10": -0.0416e6, "C01": 1.62e6, "D1": 0.0257e-6}
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples" / "materials"

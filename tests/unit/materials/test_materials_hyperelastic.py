@@ -7,20 +7,17 @@ import pytest
 
 from sealehl._jax import jax, jnp
 from sealehl.errors import CaseError
-from sealehl.materials import (
-    make_hyperelastic,
-    mooney_rivlin,
-    neo_hooke,
-    small_strain_moduli,
-    yeoh,
-)
+from sealehl.materials import make_hyperelastic, small_strain_moduli
 from sealehl.materials.analytic import (
     lateral_stretch,
     nominal_stress_compressible,
     principal_kirchhoff,
 )
 from sealehl.materials.drivers import deformation, nominal_stress
-from sealehl.materials.fitting import nominal_stress_incompressible
+from sealehl.materials.hyperelastic_fit import nominal_stress_incompressible
+from sealehl.materials.laws.mooney_rivlin import mooney_rivlin
+from sealehl.materials.laws.neo_hooke import neo_hooke
+from sealehl.materials.laws.yeoh import yeoh
 
 PAPER = {"C10": -0.0416e6, "C01": 1.62e6, "D1": 0.0257e-6}
 LAWS = {

@@ -11,8 +11,8 @@ import tomli_w
 
 import sealehl
 from sealehl import CaseError
+from sealehl.build.motion import end_time, motion_for_case, read_velocity_csv
 from sealehl.case import bundled_case_path, case_from_dict, case_to_toml
-from sealehl.motion_from_case import motion_for_case, read_velocity_csv
 from sealehl.protocol import MotionProtocol, PiecewiseLinear, Sine, Stroke
 
 
@@ -136,10 +136,10 @@ def test_stroke_too_short_for_its_ramps_is_an_error():
 
 def test_points_stay_the_default_kind():
     case = case_from_dict(_wedge({"points": [[0, 0], ["2 s", "30 mm/s"]]}))
-    assert case.motion.kind == "points" and case.end_time == 2.0
+    assert case.motion.kind == "points" and end_time(case) == 2.0
     assert motion_for_case(case.motion).velocity(1.0) == pytest.approx(0.015, rel=1e-15)
     bare = case_from_dict({k: v for k, v in _wedge({}).items() if k != "motion"})
-    assert bare.motion.points == [(0.0, 0.0), (1.0, 0.0)] and bare.end_time == 1.0
+    assert bare.motion.points == [(0.0, 0.0), (1.0, 0.0)] and end_time(bare) == 1.0
 
 
 def test_sine_keys_with_units_and_defaults():
@@ -148,7 +148,7 @@ def test_sine_keys_with_units_and_defaults():
     m = case.motion
     assert (m.amplitude, m.frequency, m.mean_velocity) == (0.03, 2.0, 0.0)
     assert m.phase == pytest.approx(0.5 * math.pi, rel=1e-15)
-    assert case.end_time == pytest.approx(1.5, rel=1e-15)  # 3 cycles at 2 Hz
+    assert end_time(case) == pytest.approx(1.5, rel=1e-15)  # 3 cycles at 2 Hz
     p = motion_for_case(m)
     assert p.velocity(0.0) == pytest.approx(0.03, rel=1e-15)  # cos start
 
@@ -158,7 +158,7 @@ def test_stroke_keys_and_end_time():
                                   "acceleration": "2 m/s^2", "cycles": 2,
                                   "dwell_time": "100 ms"}))
     assert case.motion.direction == "positive" and case.motion.dwell_time == pytest.approx(0.1)
-    assert case.end_time == pytest.approx(2.6, rel=1e-14)  # the case above, t_a = V / a
+    assert end_time(case) == pytest.approx(2.6, rel=1e-14)  # the case above, t_a = V / a
 
 
 @pytest.mark.parametrize(("motion", "message"), [
@@ -218,7 +218,7 @@ def test_csv_case_resolves_against_base_dir_and_follows_the_file(tmp_path, monke
     p = motion_for_case(case.motion, base_dir=tmp_path)
     assert p.end_time == 2.0 and p.velocity(0.25) == pytest.approx(0.05, rel=1e-15)
     monkeypatch.chdir(tmp_path)  # without a base_dir: the working directory
-    assert case.end_time == 2.0
+    assert end_time(case) == 2.0
 
 
 def test_case_file_names_are_taken_from_its_folder(tmp_path, monkeypatch):
@@ -311,5 +311,5 @@ def test_docs_motion_examples_are_valid(tmp_path, monkeypatch, repo):
     examples = ["[motion]" + text for text in block.split("[motion]")[1:]]
     (tmp_path / "rod_velocity.csv").write_text("time [s], velocity [m/s]\n0, 0\n0.5, 0.1\n")
     monkeypatch.chdir(tmp_path)
-    ends = [case_from_dict(_wedge(tomllib.loads(text)["motion"])).end_time for text in examples]
+    ends = [end_time(case_from_dict(_wedge(tomllib.loads(text)["motion"]))) for text in examples]
     assert ends == pytest.approx([2.0, 3.0, 2.6, 0.5], rel=1e-14)

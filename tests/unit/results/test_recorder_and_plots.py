@@ -12,8 +12,11 @@ from PIL import Image
 
 import sealehl
 from sealehl import plots
+from sealehl.build.motion import end_time
 from sealehl.errors import CaseError
-from sealehl.results import Recorder, frame_times, load_results, write_results
+from sealehl.io.netcdf import load_results
+from sealehl.io.results_folder import write_results
+from sealehl.results import Recorder, frame_times
 from sealehl.solver.stepping import StepInfo
 
 FAST_WEDGE = ["geometry.nodes=41", "solver.dt_max=0.25", "solver.dt_initial=0.25"]
@@ -156,10 +159,10 @@ def test_journal_wedge_records_frames(tmp_path):
     # each frame is the first step at or after its frame time (the stepper does not land on
     # frame times); frames equal the snapshots where they coincide
     case = sealehl.load_case("journal_wedge", overrides=[*FAST_WEDGE, "output.frames=5"])
-    assert case.output.frames == 5 and case.end_time == pytest.approx(1.0)
+    assert case.output.frames == 5 and end_time(case) == pytest.approx(1.0)
     ds = sealehl.run(case, tmp_path)
     assert ds.attrs["status"] == "completed"
-    wanted = np.linspace(0.0, case.end_time, 5)
+    wanted = np.linspace(0.0, end_time(case), 5)
     steps = ds["time"].values
     expected = np.array([steps[np.argmax(steps >= t - 1e-12)] for t in wanted])
     np.testing.assert_allclose(ds["frame_time"].values, expected, rtol=0, atol=1e-12)

@@ -8,10 +8,10 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 
 from sealehl.materials.hyperelastic import make_hyperelastic
-from sealehl.solid.dynamics import GeneralizedAlpha
 from sealehl.solid.holder import DofMap
 from sealehl.solid.model import SolidModel
 from sealehl.solid.system import SolidSystem
+from sealehl.solver.integrators import GeneralizedAlpha
 from sealehl.validation._solid_meshes import rectangle
 
 E, NU, RHO = 1.0e6, 0.3, 1000.0
@@ -118,9 +118,9 @@ def test_rho_inf_out_of_range():
 def test_quasi_static_relaxation_carries_the_viscous_state():
     """A block squeezed by the holder and held: the reaction relaxes to the long-term one."""
     from sealehl.materials.viscoelastic import make_viscoelastic
-    from sealehl.solid.dynamics import quasi_static_step
     from sealehl.solid.holder import Holder
-    from sealehl.solid.newton import solve_static
+    from sealehl.solver.integrators import quasi_static_step
+    from sealehl.solver.static import solve_static
 
     G = 1e6
     base = make_hyperelastic("neo-hooke", C10=G / 2, D1=2 / (20 * G))

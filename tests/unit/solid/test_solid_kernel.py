@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from sealehl._jax import jnp
+from sealehl.interface import Coulomb, RigidContact, RigidRod, hard_wall
 from sealehl.materials.hyperelastic import make_hyperelastic
 from sealehl.materials.viscoelastic import make_viscoelastic
 from sealehl.solid.holder import DofMap, Holder
 from sealehl.solid.model import SolidModel
-from sealehl.solid.rigid_contact import Coulomb, RigidContact, RigidRod, hard_wall
 from sealehl.solid.system import SolidSystem
 from sealehl.validation._solid_meshes import rectangle
 

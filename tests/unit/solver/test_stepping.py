@@ -90,7 +90,7 @@ def test_non_finite_outputs_end_the_run_as_failed(monkeypatch):
     import numpy as np
 
     import sealehl
-    from sealehl.film.slider import SliderFilm
+    from sealehl.models.slider import SliderFilm
 
     original = SliderFilm.outputs
 

@@ -1,0 +1,66 @@
+"""The case -> objects translator, the only one: :func:`build_model` turns a case into a model.
+
+- :func:`build_model` — the rigid-pad film model (:mod:`.slider`) or the coupled seal model
+  (:mod:`.seal`, with its mesh from :func:`mesh_for_case`)
+- :func:`check_inputs` — the checks of :func:`build_model` that read the user's files or refuse
+  a size, without building the model
+- :mod:`.motion` (``[motion]`` and its end time), :mod:`.material` (``[material]``),
+  :mod:`.contact` (``[rod]``, ``[contact]``), :mod:`.film` (``[lubricant]``, ``[film]``),
+  :mod:`.budget` (the work a case asks for, refused before anything is meshed or stepped)
+
+The film and seal models load JAX, so :mod:`.slider`, :mod:`.seal` and :mod:`.contact` are
+imported when a model is built (start-up time of the CLI).
+"""
+
+from __future__ import annotations
+
+from ..case import Case, geometry_error, require_sections
+from ..errors import CaseError
+from ..geometry import Mesh
+from .budget import check_mesh, check_work
+from .motion import motion_for_case
+
+__all__ = ["build_model", "check_inputs", "mesh_for_case"]
+
+
+def check_inputs(case: Case) -> None:
+    """The checks of :func:`build_model` that read the user's files or refuse a size — the work
+    estimate, the motion table, the mesh, the rod's spectrum — without building the model
+    (CaseError; :func:`~sealehl.simulation.run` calls it before it touches the output folder
+    and starts the stationary run, then builds the model while that run starts)."""
+    check_work(case, motion_for_case(case.motion).end_time)  # (reads the motion table)
+    if case.geometry.kind != "slider":
+        from .contact import contact_table_for_case  # (JAX: lazy)
+
+        require_sections(case, "run")
+        check_mesh(mesh_for_case(case), case)
+        contact_table_for_case(case)  # (cached: the model's build reuses it)
+
+
+def build_model(case: Case):
+    """The model object for a case: the rigid-pad film model or the coupled seal model.
+
+    A case whose estimated work exceeds its ``solver`` limits is refused first (CaseError)."""
+    motion = motion_for_case(case.motion)
+    check_work(case, motion.end_time)
+    if case.geometry.kind == "slider":
+        from .slider import build_slider  # (JAX: lazy)
+
+        return build_slider(case, motion)
+    require_sections(case, "run")
+    from .seal import build_seal  # (JAX: lazy)
+
+    mesh = mesh_for_case(case)
+    check_mesh(mesh, case)
+    return build_seal(case, mesh, motion)
+
+
+def mesh_for_case(case: Case) -> Mesh:
+    """The seal mesh of a case's ``[geometry]``: its kind's mesher (gmsh; or a user's .msh
+    file); a CaseError of the mesh functions names the case field (``geometry.diameter``, not
+    ``oring_mesh``)."""
+    function, arguments = case.geometry.mesher()
+    try:
+        return function(**arguments)
+    except CaseError as exc:
+        raise geometry_error(exc, case.geometry.kind) from None

@@ -1,0 +1,89 @@
+"""The coupled seal model of a case (a meshed ``[geometry]``): the :class:`SealModel`'s arguments.
+
+The material (:mod:`.material`), the asperity contact law of the rod (:mod:`.contact`, or a
+smooth penalty wall), the solid friction law of ``[friction]``, the film parameters
+(:mod:`.film`), the load and the mount/dwell stages of ``[load]``, the time integration of
+``[dynamics]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..case import Case
+from ..contact.laws import CappedWall, NoContact
+from ..errors import CaseError
+from ..geometry import Mesh
+from ..interface import FRICTION_LAWS, smooth_wall
+from ..materials import small_strain_moduli
+from ..models.seal import SealModel
+from ..models.setup import Numerics, SealSetup
+from ..protocol import Load, MotionProtocol, Mount, Rest
+from .contact import contact_table_for_case
+from .film import film_parameters
+from .material import material_for_case
+
+
+def friction_law(case: Case, area_ratio, l_c: float):
+    """The solid friction law of ``[friction]`` (None: frictionless), with the elastic slip
+    of ABAQUS's default penalty friction: the cone is reached after an elastic slip of 0.005 x
+    the contact element size ``l_c``, on every node whatever its pressure."""
+    fr = case.friction
+    if fr.model == "contact-area" and area_ratio is None:
+        raise CaseError("friction.model = 'contact-area' needs a rough rod (A/A0 of Persson's "
+                        "theory); rod.roughness = 'smooth' has no real contact area")
+    if not ((fr.model == "coulomb" and fr.coefficient > 0.0) or fr.model == "contact-area"):
+        return None
+    slip = None if fr.tangential_stiffness is not None else (
+        fr.elastic_slip if fr.elastic_slip is not None else 5e-3 * l_c)
+    law = FRICTION_LAWS[fr.model]
+    parameters = {key: getattr(fr, field) for key, field in law.case_parameters.items()}
+    return law(**parameters, k_t=fr.tangential_stiffness, smoothing=8, elastic_slip=slip)
+
+
+def build_seal(case: Case, mesh: Mesh, motion: MotionProtocol) -> SealModel:
+    """The coupled seal model of a meshed case (``mesh`` from its ``[geometry]``)."""
+    g = case.geometry
+    material = material_for_case(case.material)
+    E = small_strain_moduli(material)[2]
+    l_c = g.contact_element_size
+    table = contact_table_for_case(case)
+    wall_stiffness = 100.0 * E / l_c  # the penalty scale of FE contact codes (docs/solid.md)
+    if isinstance(table, NoContact):
+        # smooth rod: a C-infinity penalty wall with the same stiffness, whose exponential tail
+        # keeps the force-driven mount regular at first touch (the C1 hard wall has no
+        # stiffness at zero gap, and Newton diverged there)
+        solid_pressure, area_ratio = smooth_wall(wall_stiffness, 1e-3 * l_c), None
+    else:
+        law = CappedWall.of(table, wall_stiffness)
+        solid_pressure, area_ratio = law.pressure_at, law.area_at
+    friction = friction_law(case, area_ratio, l_c)
+    film_x = mesh.nodes[mesh.node_sets["film"], 0]
+    axisym = g.plane == "axisymmetric"
+    extent = (film_x.max() - film_x.min()) * (2 * np.pi * g.y_offset if axisym else g.width)
+    if case.load.normal_force is not None:
+        p_ref = case.load.normal_force / extent  # the mean contact pressure over the film zone
+    else:
+        p_ref = E * case.load.squeeze / float(np.ptp(mesh.nodes[:, 1]))
+    setup = SealSetup(
+        plane=g.plane, width=None if axisym else g.width, density=case.material.density,
+        solid_pressure=solid_pressure, area_ratio=area_ratio, friction=friction,
+        # a smoother complementarity (ab = 5e-7) keeps the coupled Newton quadratic where the
+        # film ruptures at the contact edges (docs/theory/coupled.md)
+        film=film_parameters(case, p_ref)._replace(smoothing=1e-3),
+        film_enabled=case.film.enabled, relative_velocity=case.film.relative_velocity,
+        rho_inf=case.dynamics.rho_inf if case.dynamics.inertia else None,
+    )
+    ld = case.load
+    return SealModel(
+        mesh, material, setup, Load(normal_force=ld.normal_force, squeeze=ld.squeeze), motion,
+        # a film without storage term at rest is singular with mass-conserving cavitation
+        # (p = p_cav everywhere and the fluid fraction undetermined): mount it dry then
+        mount=Mount(steps=ld.mount_steps, time=ld.mount_time,
+                    film=(ld.mount_film and case.film.enabled
+                          and (case.film.transient or case.film.cavitation == "clamp"))),
+        rest=Rest(duration=ld.dwell_time),
+        numerics=Numerics(tolerance=case.solver.tolerance,
+                          max_iterations=case.solver.max_iterations,
+                          linear_solver=case.solver.linear_solver),
+    )

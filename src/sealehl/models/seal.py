@@ -1,0 +1,356 @@
+"""The coupled transient EHL seal model: solid + asperity contact + film, one Newton per step.
+
+Unknowns (one vector, one sparse Jacobian, one Newton iteration for everything):
+
+    Z = [ z (solid equations: free nodal DOFs + the holder DOF) | (p_i, theta_i) per film node | ubar ]
+
+Residual rows:
+
+- solid:  M a_{n+1-alpha_m} + f_int(u) - f_contact(u) - f_fluid(u, p, theta, ubar) + N e_holder
+  (WBZ-alpha time integration, :mod:`sealehl.solver.integrators`: inertia at n+1-alpha_m,
+  every force at n+1; quasi-static: M = 0);
+- film:   the mass balance and complementarity rows of :mod:`sealehl.film.reynolds` on the
+  moving film nodes (backward Euler);
+- ubar:   the mean seal velocity of paper Eq. 15 (:mod:`sealehl.interface`).
+
+The solid blocks (elements, contact with Coulomb stick/slip) come from
+:class:`sealehl.solid.system.SolidSystem`; the film and fluid-force blocks from
+:class:`sealehl.interface.FilmInterface`; all derivatives are exact (AD). Newton:
+:func:`sealehl.solver.newton.newton` with the scaled-increment test and the linear solver of
+:class:`~sealehl.models.setup.Numerics` (SuperLU, or pardiso). Derivation in
+``docs/theory/coupled.md``.
+
+A run has stages (:mod:`sealehl.models.stages`): :meth:`SealModel.initial_state` mounts the seal
+and rests it; :meth:`SealModel.step` then advances the motion protocol. Outputs, profiles and
+VTU fields: :mod:`sealehl.models.seal_outputs`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .._jax import jnp
+from ..contact.laws import separation_where
+from ..errors import ConvergenceError
+from ..interface import (
+    FilmInterface,
+    InterfaceConstants,
+    InterfaceInputs,
+    RigidContact,
+    RigidRod,
+    pack,
+)
+from ..materials import small_strain_moduli
+from ..protocol import Load, MotionProtocol, Mount, Rest
+from ..solid.assembly import SparsePattern
+from ..solid.holder import DofMap, Holder
+from ..solid.model import SolidModel
+from ..solid.system import SolidSystem
+from ..solver.integrators import GeneralizedAlpha
+from ..solver.linear import linear_solver
+from ..solver.newton import ScaledIncrement, newton
+from . import seal_outputs, stages
+from .setup import Numerics, SealSetup
+
+
+@dataclass
+class SealState:
+    """Everything the next step needs, plus the converged outputs of this one."""
+
+    z: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    material: Any
+    contact: dict
+    p: np.ndarray
+    theta: np.ndarray
+    ubar: float
+    x_film: np.ndarray  # film-node positions (n, 2)
+    time: float = 0.0
+    dt: float = 0.0
+    outputs: dict = field(default_factory=dict)
+    profiles: dict = field(default_factory=dict)
+    u: np.ndarray | None = None  # full nodal displacements (N, 2)
+
+
+class SealModel:
+    """The seal on the rod with its film; see the module docstring.
+
+    Parameters
+    ----------
+    mesh, material
+        The cross-section (with "held" and "film" node sets) and the rubber law.
+    setup
+        The seal's physics (:class:`~sealehl.models.setup.SealSetup`).
+    load, motion
+        The holder load (:class:`~sealehl.protocol.Load`) and the rod velocity history.
+    mount, rest
+        The stages before the motion (:class:`~sealehl.protocol.Mount`,
+        :class:`~sealehl.protocol.Rest`).
+    numerics
+        Newton and the linear solver (:class:`~sealehl.models.setup.Numerics`).
+    """
+
+    def __init__(self, mesh, material, setup: SealSetup, load: Load, motion: MotionProtocol,
+                 *, mount: Mount | None = None, rest: Rest | None = None,
+                 numerics: Numerics | None = None) -> None:
+        mount = Mount() if mount is None else mount
+        rest = Rest() if rest is None else rest
+        numerics = Numerics() if numerics is None else numerics
+        self.mesh = mesh
+        self.setup, self.load, self.motion = setup, load, motion
+        self.mount, self.rest, self.numerics = mount, rest, numerics
+        self.film_nodes = np.asarray(mesh.node_sets["film"])
+        self.n = len(self.film_nodes)
+        self.normal_force = float(load.normal_force) if load.normal_force is not None else 0.0
+        self.squeeze = float(load.squeeze) if load.squeeze is not None else None
+        self.rho_inf = setup.rho_inf
+        self.integrator = GeneralizedAlpha.wbz(setup.rho_inf) if setup.rho_inf is not None else None
+        self.tolerance = float(numerics.tolerance)
+        self.max_iterations = int(numerics.max_iterations)
+        self.linear = linear_solver(numerics.linear_solver)
+        self.solid_pressure = solid_pressure = setup.solid_pressure
+        self.area_ratio = setup.area_ratio
+        width = setup.width
+        axisym = setup.plane == "axisymmetric"
+        self.solid = SolidModel(mesh, material, plane=setup.plane,
+                                width=None if axisym else width, density=setup.density)
+        X = np.asarray(mesh.nodes)
+        y_low = float(X[self.film_nodes, 1].min())
+        rod_offset = setup.rod_offset
+        if rod_offset is None:
+            rod_offset = _offset_for_pressure(solid_pressure, 1e-4 * _small_strain_E(material))
+        self.y_rod = y_low - rod_offset
+        rod = RigidRod(y0=self.y_rod)
+        self.contact = RigidContact(self.film_nodes, rod, solid_pressure,
+                                    friction=setup.friction, area_law=setup.area_ratio,
+                                    axisymmetric=axisym, width=1.0 if width is None else width)
+        mode = "force" if self.squeeze is None else "displacement"
+        self.dofmap = DofMap(mesh.n_nodes, holder=Holder(mesh.node_sets["held"], mode=mode))
+        self.system = SolidSystem(self.solid, self.dofmap, contact=self.contact)
+        self.n_eq = self.dofmap.n_eq
+        self.n_total = self.n_eq + 2 * self.n + 1
+        film = setup.film
+        consts = InterfaceConstants(film=film, mode=setup.relative_velocity, axisymmetric=axisym,
+                                    width=1.0 if width is None else float(width),
+                                    y_rod=self.y_rod, enabled=setup.film_enabled)
+        self.film_params = film
+        self.interface = FilmInterface(consts, solid_pressure, self.n)
+        self.mount_interface = FilmInterface(consts._replace(enabled=False), solid_pressure,
+                                             self.n)
+        self._mass = self.system.mass() if self.rho_inf is not None else None
+        self._mount_film = self.interface if mount.film else self.mount_interface
+        # local interface variable k -> global unknown (or -1 when constrained)
+        eq_xy = self.dofmap.node_eqs(self.film_nodes)  # (n, 2)
+        film_eq = self.n_eq + np.arange(2 * self.n).reshape(self.n, 2)
+        self._gidx = np.concatenate(
+            [np.column_stack([eq_xy, film_eq]).ravel(), [self.n_total - 1]]).astype(np.int64)
+        eq_y = self.dofmap.node_eqs(np.arange(mesh.n_nodes))[:, 1]
+        self._y_eqs = np.unique(eq_y[eq_y >= 0])  # every equation of a y force, once
+        self._pattern = self._coupled_pattern()
+        if self._mass is not None and self._mass.nnz != self.system.pattern.nnz:
+            raise RuntimeError("the mass matrix must share the stiffness pattern")
+        self._length_scale = (float(np.min(np.diff(X[self.film_nodes, 0])))
+                              if numerics.length_scale is None else float(numerics.length_scale))
+        self._X_film = X[self.film_nodes]
+        self.verbose = False
+        # force scale of the residual rows: the load, or for a squeeze the force that strains the
+        # film zone by squeeze/diameter
+        extent = float(np.ptp(X[self.film_nodes, 0]))
+        height = float(np.ptp(X[:, 1]))
+        self._force_scale = (abs(self.normal_force) if self.squeeze is None else
+                             _small_strain_E(material) * extent * (1.0 if width is None else width)
+                             * self.squeeze / height)
+        self._force_scale = max(self._force_scale, 1e-6)
+
+    # ------------------------------------------------------------------ assembly
+    def _loads(self, level: float, s_rod: float) -> dict:
+        """Loads at a fraction ``level`` of the mounting load, rod displaced by ``s_rod``."""
+        if self.squeeze is None:
+            return {"normal_force": level * self.normal_force, "s_rod": s_rod}
+        return {"holder_displacement": -level * self.squeeze, "s_rod": s_rod}
+
+    def _increment_scale(self, u_rod: float) -> np.ndarray:
+        s = np.empty(self.n_total)
+        s[: self.n_eq] = self._length_scale
+        s[self.n_eq: -1] = np.tile([self.film_params.p_ref, 1.0], self.n)
+        s[-1] = abs(u_rod) + 1e-3
+        return s
+
+    def _coupled_pattern(self) -> SparsePattern:
+        """The fixed sparsity of the coupled Jacobian: the solid's pattern (elements, contact,
+        and the mass, which shares it) and the interface entries mapped to global unknowns
+        (entries of constrained variables dropped)."""
+        ps = self.system.pattern
+        s_rows = np.repeat(np.arange(self.n_eq), np.diff(ps.indptr))
+        g = self._gidx
+        lr, lc = self.interface.entries
+        gr = np.where(lr >= 0, g[np.maximum(lr, 0)], -1)
+        gc = np.where(lc >= 0, g[np.maximum(lc, 0)], -1)
+        return SparsePattern(self.n_total, [(s_rows[:, None], ps.indices[:, None]),
+                                            (gr[:, None], gc[:, None])])
+
+    def _system(self, Z, old: SealState, dt, loads, interface, u_rod, inertia):
+        z = Z[: self.n_eq]
+        fl = Z[self.n_eq: -1].reshape(self.n, 2)
+        r_s, k_s, aux = self.system.evaluate(z, loads, old.material, dt, old.contact)
+        if inertia is not None:
+            c0, am, a_new = inertia(z)
+            r_s = r_s + self.integrator.inertia(self._mass, a_new, old.a)
+            k_s = k_s + ((1.0 - am) * c0) * self._mass.data  # same pattern as the stiffness
+        u = np.asarray(aux["u"])
+        xy = self._X_film + u[self.film_nodes]
+        v = pack(xy, fl[:, 0], fl[:, 1], Z[-1])
+        inp = InterfaceInputs(x_old=jnp.asarray(old.x_film), theta_old=jnp.asarray(old.theta),
+                              u_rod=float(u_rod), dt=float(dt))
+        r_loc, j_loc = interface.jacobian_values(v, inp)
+        r = np.concatenate([r_s, np.zeros(2 * self.n + 1)])
+        g = self._gidx
+        ok = g >= 0
+        np.add.at(r, g[ok], r_loc[ok])
+        J = self._pattern.csr(self._pattern.assemble_numpy([k_s, j_loc]))
+        return r, J, (aux, v, inp)
+
+    def unknowns(self, state: SealState, z=None, ubar=None) -> np.ndarray:
+        """The Newton unknowns Z of a state (optionally with other solid unknowns or ubar)."""
+        return np.concatenate([state.z if z is None else z,
+                               np.column_stack([state.p, state.theta]).ravel(),
+                               [state.ubar if ubar is None else ubar]])
+
+    def _residual_scale(self, u_rod: float) -> np.ndarray:
+        """Row scales: force rows by the load, film mass rows by the Couette flux of a 1 µm film
+        per node spacing, complementarity rows 1, the ubar row by the velocity scale."""
+        v_ref = abs(u_rod) + 1e-3
+        s = np.empty(self.n_total)
+        s[: self.n_eq] = self._force_scale
+        s[self.n_eq: -1] = np.tile([v_ref * 1e-6 / self._length_scale, 1.0], self.n)
+        s[-1] = v_ref
+        return s
+
+    def _newton(self, fun, Z0, scale, u_rod=0.0):
+        test = ScaledIncrement(increment_scale=scale, residual_scale=self._residual_scale(u_rod),
+                               tolerance=self.tolerance)
+        try:
+            res = newton(fun, Z0, test=test, linear=self.linear,
+                         max_iterations=self.max_iterations, raise_on_failure=True,
+                         verbose=self.verbose)
+        except ConvergenceError as exc:
+            raise ConvergenceError(f"coupled {exc}") from None
+        return res.z, res.aux, res.iterations
+
+    # ------------------------------------------------------------------ stages
+    def unmounted_state(self) -> SealState:
+        """The seal as meshed, above the rod at rest: no load, the film at the linear
+        inlet-to-outlet pressure, full of oil."""
+        n = self.n
+        film = self.film_params
+        p0 = np.interp(np.arange(n), [0, n - 1], [film.p_inlet, film.p_outlet])
+        return SealState(
+            z=np.zeros(self.n_eq), v=np.zeros(self.n_eq), a=np.zeros(self.n_eq),
+            material=self.solid.init_state(), contact=self.contact.init_state(),
+            p=p0, theta=np.ones(n), ubar=0.0, x_film=self._X_film.copy(),
+        )
+
+    def hold(self, state: SealState, level: float, dt: float,
+             ubar: float | None = None) -> tuple[SealState, int]:
+        """A quasi-static step of ``dt`` at ``level`` of the load with the rod at rest (the
+        mount's film, or none): the mount and rest stages. ``ubar``: the start of the mean seal
+        velocity (default: the state's)."""
+        loads = self._loads(level, 0.0)
+
+        def fun(Z):
+            return self._system(Z, state, dt, loads, self._mount_film, 0.0, None)
+
+        Z, aux, its = self._newton(fun, self.unknowns(state, ubar=ubar),
+                                   self._increment_scale(0.0))
+        return self._accept(state, Z, aux, 0.0, dt, None, self._mount_film), its
+
+    def initial_state(self) -> SealState:
+        """Mount the seal, then rest it (:func:`sealehl.models.stages.mount_and_rest`)."""
+        return stages.mount_and_rest(self, self.unmounted_state())
+
+    def step(self, state: SealState, t_old: float, t_new: float) -> tuple[SealState, int]:
+        """Advance the motion from t_old to t_new (raises ConvergenceError on failure)."""
+        dt = t_new - t_old
+        # the rod's mean velocity over the step: the film (backward Euler) and ubar (the nodes'
+        # mean velocity over the step, Delta x / Delta t) then see the same time level, so a
+        # seal sticking to an accelerating rod has v_rel = 0, not the lag a dt / 2
+        u_rod = (self.motion.displacement(t_new) - self.motion.displacement(t_old)) / dt
+        loads = self._loads(1.0, self.motion.displacement(t_new))
+        inertia = None
+        if self.integrator is not None:
+            ga = self.integrator
+            c0 = 1.0 / (ga.beta * dt * dt)
+
+            def inertia(z, s=state):
+                return c0, ga.alpha_m, ga.acceleration(z, s.z, s.v, s.a, dt)
+
+        def fun(Z):
+            return self._system(Z, state, dt, loads, self.interface, u_rod, inertia)
+
+        # predictor: extrapolate the last step's velocity, so that nodes sticking to the rod
+        # start the iteration where the rod takes them (a stick predictor, as FE contact codes
+        # start from the previous contact status)
+        z_pred = state.z + dt * state.v + (0.5 * dt * dt * state.a if inertia is not None else 0.0)
+        Z0 = self.unknowns(state, z=z_pred)
+        Z, aux, its = self._newton(fun, Z0, self._increment_scale(u_rod), u_rod)
+        new = self._accept(state, Z, aux, t_new, dt, inertia, self.interface)
+        return new, its
+
+    def _accept(self, old: SealState, Z, aux, t, dt, inertia, interface) -> SealState:
+        solid_aux, v_loc, inp = aux
+        z = Z[: self.n_eq]
+        fl = Z[self.n_eq: -1].reshape(self.n, 2)
+        if inertia is not None:
+            _, _, a_new = inertia(z)
+            v_new = self.integrator.velocity(a_new, old.v, old.a, dt)
+            # the inertia force of the y equations: solid + fluid - this = the holder load
+            f_inertia_y = float(self.integrator.inertia(self._mass, a_new, old.a)[self._y_eqs]
+                                .sum())
+        else:
+            a_new = np.zeros_like(z)
+            v_new = (z - old.z) / dt if dt > 0 else np.zeros_like(z)
+            f_inertia_y = 0.0
+        u = np.asarray(solid_aux["u"])
+        x_film = self._X_film + u[self.film_nodes]
+        outputs, profiles = seal_outputs.step_outputs(
+            self, interface.profiles(v_loc, inp), solid_aux, inp, fl, float(Z[-1]), t,
+            f_inertia_y, x_film, u)
+        return SealState(
+            z=z, v=v_new, a=a_new, material=solid_aux["state"],
+            contact=solid_aux.get("contact_state", old.contact), p=fl[:, 0], theta=fl[:, 1],
+            ubar=float(Z[-1]), x_film=x_film, time=t, dt=dt, outputs=outputs,
+            profiles=profiles, u=u,
+        )
+
+    # ------------------------------------------------------------------ recorder protocol
+    def fields(self, state: SealState) -> dict[str, np.ndarray]:
+        """The VTU fields of a state (:func:`sealehl.models.seal_outputs.vtu_fields`)."""
+        return seal_outputs.vtu_fields(self, state)
+
+    def outputs(self, state: SealState, t: float) -> dict[str, float]:
+        return dict(state.outputs)
+
+    def profiles(self, state: SealState, t: float) -> dict[str, np.ndarray]:
+        return dict(state.profiles)
+
+
+def _small_strain_E(material) -> float:
+    """Young's modulus at small strain of the rubber law (for the scales of the unknowns)."""
+    return float(small_strain_moduli(material)[2])
+
+
+def _offset_for_pressure(law, p_target: float) -> float:
+    """Separation h where the (decreasing) law p(h) equals p_target (negative: a penetration,
+    for walls that push only when penetrated)."""
+    if float(law(jnp.asarray(1e-12))) > p_target:
+        return separation_where(lambda h: float(law(jnp.asarray(h))) > p_target, 1e-12, 1e-2)
+    # a wall with no force across an open gap (smooth rod): start with a small penetration
+    lo, hi = -1e-3, 0.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if float(law(jnp.asarray(mid))) > p_target else (mid, hi)
+    return lo

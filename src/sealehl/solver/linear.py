@@ -1,0 +1,141 @@
+"""The linear solvers of Newton's method: factor once, solve many.
+
+:class:`SparseLU` — sparse direct solves with factorisation reuse: SuperLU (always) or MKL
+pardiso (optional); :class:`DenseLU` — dense systems (small reference problems), JAX's LU.
+
+SuperLU options measured best on the seal matrix (DESIGN.md section 6): ``permc_spec=
+"MMD_AT_PLUS_A"``, ``diag_pivot_thresh=0``, ``SymmetricMode=True`` (57 ms vs 106 ms default).
+If the tuned factorisation fails (a zero pivot without pivoting), it falls back to the default
+options. pardiso (``pypardiso``, where MKL wheels exist) keeps the symbolic analysis of the fixed
+pattern and refactorises numerically only (phase 22, then 33); set ``MKL_NUM_THREADS=1`` on small
+machines (an OpenMP clash slowed it 6x on 2 cores).
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .._jax import jnp
+
+BACKENDS = ("superlu", "pardiso", "auto")
+
+
+class LinearSolver(Protocol):
+    """What :func:`sealehl.solver.newton.newton` needs of a linear solver."""
+
+    def factor(self, A) -> None:
+        """Factor the matrix (raise RuntimeError when it is singular)."""
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """Solve with the last factor."""
+
+
+def pardiso_available() -> bool:
+    """True if pypardiso (MKL) imports."""
+    try:
+        import pypardiso  # noqa: F401
+    except (ImportError, OSError):  # pragma: no cover - depends on the platform
+        return False
+    return True
+
+
+class SparseLU:
+    """Factor once, solve many: ``lu.factor(A)``; ``x = lu.solve(b)``.
+
+    ``backend``: "superlu", "pardiso" or "auto" (pardiso if it imports, else SuperLU).
+    ``tuned``: SuperLU with the options above (the solid); False: SuperLU's defaults (COLAMD,
+    partial pivoting), the factorisation that ``scipy.sparse.linalg.spsolve`` makes (the
+    coupled model and the film, whose equilibrated systems need the pivoting).
+    """
+
+    def __init__(self, backend: str = "superlu", tuned: bool = True):
+        if backend not in BACKENDS:
+            raise ValueError(f"backend = {backend!r}; allowed: {', '.join(BACKENDS)}")
+        if backend == "auto":
+            backend = "pardiso" if pardiso_available() else "superlu"
+        self.backend = backend
+        self.tuned = tuned
+        self._lu = None
+        self._pardiso = None
+        self._pattern_key = None
+        self.n_factor = 0
+
+    def factor(self, A: sp.spmatrix) -> None:
+        """Numerically factor A (reusing the symbolic analysis of the same pattern: pardiso)."""
+        self.n_factor += 1
+        if self.backend == "superlu":
+            A = sp.csc_matrix(A)
+            if self.tuned:
+                try:
+                    self._lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                         options={"SymmetricMode": True})
+                    return
+                except RuntimeError:
+                    pass
+            self._lu = spla.splu(A)
+            return
+        self._factor_pardiso(sp.csr_matrix(A))
+
+    def _factor_pardiso(self, A: sp.csr_matrix) -> None:
+        import pypardiso
+
+        A.sort_indices()
+        key = (A.shape, A.indptr.tobytes(), A.indices.tobytes())
+        if self._pardiso is None or key != self._pattern_key:
+            self._pardiso = pypardiso.PyPardisoSolver(mtype=11)
+            self._pardiso.set_iparm(11, 0)
+            self._pardiso.set_iparm(13, 0)
+            self._pardiso.set_phase(11)
+            self._pardiso._check_A(A)
+            self._pardiso._call_pardiso(A, np.zeros((A.shape[0], 1)))
+            self._pattern_key = key
+        self._pardiso.set_phase(22)
+        self._pardiso._check_A(A)
+        self._pardiso._call_pardiso(A, np.zeros((A.shape[0], 1)))
+        self._A = A
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """Solve with the last factor (back-substitution only)."""
+        b = np.asarray(b, dtype=float)
+        if self.backend == "superlu":
+            if self._lu is None:
+                raise RuntimeError("SparseLU.solve before factor")
+            return self._lu.solve(b)
+        self._pardiso.set_phase(33)
+        x = self._pardiso._call_pardiso(self._A, np.asfortranarray(b.reshape(len(b), -1)))
+        return x.reshape(b.shape)
+
+
+def solve(A: sp.spmatrix, b: np.ndarray, backend: str = "superlu") -> np.ndarray:
+    """One-off sparse direct solve."""
+    lu = SparseLU(backend)
+    lu.factor(A)
+    return lu.solve(b)
+
+
+class DenseLU:
+    """Dense LU with partial pivoting (``jax.numpy.linalg.solve``): small dense systems."""
+
+    def __init__(self) -> None:
+        self._A = None
+        self.n_factor = 0
+
+    def factor(self, A) -> None:
+        self.n_factor += 1
+        self._A = A
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        if self._A is None:
+            raise RuntimeError("DenseLU.solve before factor")
+        return np.asarray(jnp.linalg.solve(self._A, b))
+
+
+def linear_solver(name: str) -> SparseLU:
+    """The sparse solver of a choice "superlu" (SuperLU's defaults, as ``spsolve``), "pardiso"
+    or "auto" (pardiso where ``pypardiso`` imports) for equilibrated, pivoting-needing systems.
+    """
+    return SparseLU(name, tuned=False)

@@ -1,0 +1,105 @@
+"""The one Newton: its two convergence tests, the linear solvers, the line search."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from sealehl.errors import ConvergenceError
+from sealehl.solver.linear import DenseLU, SparseLU, linear_solver, pardiso_available
+from sealehl.solver.newton import LineSearch, ResidualNorm, ScaledIncrement, newton
+
+
+def _problem(z):
+    """r_i = z_i^3 + z_i - b_i with a tridiagonal coupling: a smooth monotone system."""
+    n = len(z)
+    b = np.linspace(1.0, 2.0, n)
+    r = z**3 + z + 0.1 * (np.roll(z, 1) + np.roll(z, -1)) - b
+    J = sp.diags(3 * z**2 + 1.0) + 0.1 * (sp.eye(n, k=1) + sp.eye(n, k=-1)
+                                          + sp.eye(n, k=n - 1) + sp.eye(n, k=1 - n))
+    return r, sp.csr_matrix(J), {"force_scale": 1.0}
+
+
+def test_residual_norm_test_converges_quadratically_and_keeps_history():
+    res = newton(_problem, np.zeros(20), test=ResidualNorm(rtol=1e-12))
+    assert res.converged and res.iterations < 10
+    assert len(res.history) == res.iterations + 1
+    # the target: rtol x the first residual, but never below floor (1e-10) x force_scale (1)
+    assert 1e-12 * res.history[0] < res.residual_norm <= 1e-10
+    h = np.array(res.history)
+    assert h[-1] < 1e-3 * h[-2]  # the last step is quadratic
+
+
+def test_converged_start_takes_no_iteration_with_the_residual_test_only():
+    z = newton(_problem, np.zeros(20), test=ResidualNorm(rtol=1e-14)).z
+    assert newton(_problem, z, test=ResidualNorm(atol=1e-8)).iterations == 0
+    # the scaled-increment test always takes a step (its increment is the measure)
+    assert newton(_problem, z, test=ScaledIncrement(tolerance=1e-8)).iterations == 1
+
+
+def test_scaled_increment_test_matches_the_residual_test_solution():
+    a = newton(_problem, np.zeros(20), test=ResidualNorm(rtol=1e-14, floor=0.0)).z
+    b = newton(_problem, np.zeros(20), test=ScaledIncrement(increment_scale=1.0,
+                                                            residual_scale=1.0,
+                                                            tolerance=1e-13)).z
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+
+
+def test_failure_raises_with_the_message_of_the_test():
+    with pytest.raises(ConvergenceError, match=r"did not converge in 1 iterations \(residual"):
+        newton(_problem, np.zeros(20), test=ScaledIncrement(tolerance=1e-14), max_iterations=1,
+               raise_on_failure=True)
+    with pytest.raises(ConvergenceError, match=r"did not converge in 1 iterations \(\|r\|"):
+        newton(_problem, np.zeros(20), max_iterations=1, raise_on_failure=True)
+    res = newton(_problem, np.zeros(20), max_iterations=1)
+    assert not res.converged and res.iterations == 1
+
+
+def test_a_singular_matrix_ends_the_iteration_unconverged():
+    def singular(z):
+        return z - 1.0, sp.csr_matrix((len(z), len(z)))
+
+    assert not newton(singular, np.zeros(3)).converged
+
+
+def test_superlu_defaults_factor_as_spsolve_bit_for_bit():
+    rng = np.random.default_rng(0)
+    A = sp.random(200, 200, density=0.03, random_state=rng) + sp.eye(200) * 3.0
+    A = sp.csc_matrix(A)
+    b = rng.normal(size=200)
+    lu = linear_solver("superlu")
+    lu.factor(A)
+    assert np.array_equal(lu.solve(b), spla.spsolve(A, b))
+
+
+@pytest.mark.skipif(not pardiso_available(), reason="pypardiso (MKL) is not installed")
+def test_pardiso_agrees_with_superlu_and_reuses_the_analysis():
+    rng = np.random.default_rng(1)
+    A = sp.csc_matrix(sp.random(300, 300, density=0.02, random_state=rng) + sp.eye(300) * 4.0)
+    b = rng.normal(size=300)
+    pl = SparseLU("pardiso")
+    for k in (1.0, 2.0):
+        pl.factor(A * k)
+        x = pl.solve(b)
+        np.testing.assert_allclose(x, spla.spsolve(A * k, b), rtol=1e-10, atol=1e-12)
+    assert pl.n_factor == 2
+
+
+def test_unknown_backend_is_refused_by_name():
+    with pytest.raises(ValueError, match="allowed: superlu, pardiso, auto"):
+        SparseLU("umfpack")
+    with pytest.raises(ValueError, match="keep"):
+        LineSearch(keep="first")
+
+
+def test_dense_newton_with_the_last_trial_line_search():
+    def fun(z):
+        return np.array([z[0] ** 2 - 2.0, z[0] * z[1] - 1.0]), np.array([[2 * z[0], 0.0],
+                                                                        [z[1], z[0]]])
+
+    res = newton(fun, np.array([1.0, 1.0]), test=ResidualNorm(rtol=0.0, atol=1e-12),
+                 linear=DenseLU(), line_search=LineSearch(max_halvings=10, keep="last"))
+    assert res.converged
+    np.testing.assert_allclose(res.z, [np.sqrt(2.0), 1.0 / np.sqrt(2.0)], rtol=1e-12)
