@@ -50,7 +50,7 @@ FILE = "checkpoint.pkl"
 #: The stationary comparison run's folder inside the checkpoint folder.
 STATIONARY = "stationary"
 #: Bumped whenever what a checkpoint holds changes; older ones are refused.
-FORMAT = 1
+FORMAT = 2  # 2: the layout of issue 12 (the model states moved to sealehl.models)
 
 #: Statuses of a checkpoint: still stepping ("running", "interrupted") or done stepping.
 STEPPING = ("running", "interrupted")
@@ -146,6 +146,10 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
     try:
         with open(file, "rb") as f:
             ckpt = pickle.load(f)
+    except (ImportError, AttributeError) as exc:  # classes that moved or left since it was written
+        raise CaseError(f"resume {str(path)!r}: {file} was written by another sealehl version "
+                        f"(it names {type(exc).__name__}: {exc}); this is {__version__}: start "
+                        "the run again with --restart") from None
     except Exception as exc:  # noqa: BLE001  (a foreign or damaged file: what unpickling raised)
         raise CaseError(f"resume {str(path)!r}: the checkpoint {file} cannot be read "
                         f"({type(exc).__name__}: {exc})") from None

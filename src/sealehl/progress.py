@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
-from .solver.stepping import StepInfo
+if TYPE_CHECKING:
+    from .solver.stepping import StepInfo
 
 
 class ProgressBar:
@@ -15,6 +15,10 @@ class ProgressBar:
     a callable returning its latest ``(time, dt, iterations)`` or None, read at each update."""
 
     def __init__(self, t_end: float, follow: Callable[[], tuple | None] | None = None) -> None:
+        # rich is imported when a bar is shown (a run without one, e.g. --no-progress, and the
+        # stationary child never pay for it)
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
         self._bar = Progress(
             TextColumn("[bold]{task.description}"), BarColumn(),
             TextColumn("t = {task.completed:.4g} s"), TextColumn("dt = {task.fields[dt]:.2e} s"),

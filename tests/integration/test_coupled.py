@@ -162,3 +162,14 @@ def test_contact_area_friction_saturates_at_shear_strength_times_real_area():
     limit = 0.5e6 * np.sum(L * 0.04 * ratio)
     f = float(ds["friction_force_solid"][-1])
     assert 0.92 * limit < f <= 1.0 * limit + 1e-9, (f, limit)
+
+
+def test_linear_solver_choice_reaches_the_seal_model():
+    # solver.linear_solver of the case is the seal model's sparse LU (docs/performance.md)
+    from sealehl.build import build_model
+    from sealehl.solver.linear import pardiso_available
+
+    case = sealehl.load_case("test_rig", ['solver.linear_solver="auto"'])
+    assert build_model(case).linear.backend == ("pardiso" if pardiso_available() else "superlu")
+    with pytest.raises(CaseError, match="linear_solver"):
+        sealehl.load_case("test_rig", ['solver.linear_solver="umfpack"'])

@@ -292,3 +292,15 @@ def test_run_steps_resumed_from_any_step_takes_the_same_steps():
         assert [(s.index, s.time, s.dt, s.iterations, s.state, s.is_output_time)
                 for s in again] == [(s.index, s.time, s.dt, s.iterations, s.state,
                                      s.is_output_time) for s in full[k + 1:]]
+
+
+def test_a_checkpoint_of_another_version_names_the_way_out(tmp_path):
+    # a checkpoint whose pickle names a class that has moved since (the seal state lived in
+    # sealehl.coupled before the layout of issue 12): one clear CaseError, no traceback
+    from sealehl.checkpoint import FILE, FOLDER, read_checkpoint
+
+    folder = tmp_path / "out" / FOLDER
+    folder.mkdir(parents=True)
+    (folder / FILE).write_bytes(b"csealehl.coupled\nSealState\n.")  # pickle: a global, stop
+    with pytest.raises(sealehl.CaseError, match=r"written by another sealehl version .*--restart"):
+        read_checkpoint(tmp_path / "out")

@@ -185,7 +185,11 @@ class Table:
         return out
 
     def _name(self, k: int) -> str:
-        return repr(self.header[k]) if self.header is not None else str(k + 1)
+        """The header's name of column k (0-based), or its number where the header has none
+        (no header, or a header row shorter than the data rows)."""
+        if self.header is not None and k < len(self.header) and self.header[k]:
+            return repr(self.header[k])
+        return str(k + 1)
 
     def _number(self, lineno: int, k: int, cell: str, positive: bool) -> float:
         where = f"{self.where(lineno)}, column {self._name(k)}"

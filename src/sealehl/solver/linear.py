@@ -57,6 +57,9 @@ class SparseLU:
             raise ValueError(f"backend = {backend!r}; allowed: {', '.join(BACKENDS)}")
         if backend == "auto":
             backend = "pardiso" if pardiso_available() else "superlu"
+        elif backend == "pardiso" and not pardiso_available():
+            raise ImportError("the linear solver 'pardiso' needs pypardiso (MKL): "
+                              "pip install pypardiso, or choose 'superlu' or 'auto'")
         self.backend = backend
         self.tuned = tuned
         self._lu = None

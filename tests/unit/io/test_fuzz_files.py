@@ -596,6 +596,8 @@ def test_profile_errors(tmp_path, content, match):
     (b"q,C\n1e4,1e300\n1e5,1e-31\n1e6,1e-36\n", (r"rod.psd_file: r.csv: PSD values C \[m\^4\] "
                                                 r"must lie in")),
     (b"\x00\x01\x02", r"rod.psd_file = .*NUL byte"),
+    # a header naming fewer columns than the rows hold (found by the slow fuzz: an IndexError)
+    (b"q\n1e4,1e-30\n1e5,nan\n1e6,1e-36\n", r"rod.psd_file: r.csv line 3, column 2: 'nan'"),
 ])
 def test_psd_errors(tmp_path, content, match):
     with pytest.raises(CaseError, match=match):
