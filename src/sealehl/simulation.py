@@ -159,6 +159,23 @@ def simulate(
     return ds
 
 
+
+def check_resume_arguments(resume: str | Path, with_case: bool, restart: bool, *,
+                           cli: bool = False) -> None:
+    """CaseError unless a resume of ``resume`` comes alone: no case or overrides
+    (``with_case``), no restart, a folder name; worded for the API or (``cli``) the options of
+    ``sealehl run``."""
+    name, case, again = (("--resume", "case file or --set", "--restart") if cli
+                         else ("resume", "case or overrides", "restart"))
+    if isinstance(resume, str) and not resume:
+        raise CaseError(f"{name} '': an empty folder name; give the output folder")
+    if with_case:
+        raise CaseError(f"{name} {str(resume)!r}: the case comes from the checkpoint; give no "
+                        f"{case} with it")
+    if restart:
+        raise CaseError(f"{name} {str(resume)!r}: {again} starts the run over; give one of them")
+
+
 def run(
     case: Case | str | Path | None = None,
     out_dir: str | Path = "out",
@@ -196,14 +213,7 @@ def run(
     """
     ckpt = None
     if resume is not None:
-        if case is not None or overrides:
-            raise CaseError(f"resume {str(resume)!r}: the case comes from the checkpoint; give "
-                            "no case or overrides with it")
-        if restart:
-            raise CaseError(f"resume {str(resume)!r}: restart starts the run over; give one "
-                            "of them")
-        if isinstance(resume, str) and not resume:
-            raise CaseError("resume '': an empty folder name; give the output folder")
+        check_resume_arguments(resume, case is not None or bool(overrides), restart)
         out_dir = output_folder_of(resume)  # (the checkpoint folder itself: its output folder)
         ckpt = read_checkpoint(out_dir)  # (also refuses input files that changed)
         case = ckpt.case()

@@ -33,20 +33,13 @@ def run_command(
         "(deletes its checkpoint)")] = False,
 ) -> None:
     """Simulate a case and write results.nc, timeseries.csv and plots to the output folder."""
-    from ..simulation import run  # (JAX: imported when a run starts)
+    from ..simulation import check_resume_arguments, run  # (JAX: imported when a run starts)
 
     try:
         if out == "":
             raise CaseError("-o/--out '': an empty folder name; give a folder, e.g. -o out")
         if resume is not None:
-            if resume == "":
-                raise CaseError("--resume '': an empty folder name; give the output folder")
-            if case is not None or set_:
-                raise CaseError(f"--resume {resume!r}: the case comes from the checkpoint; "
-                                "give no case file or --set with it")
-            if restart:
-                raise CaseError(f"--resume {resume!r}: --restart starts the run over; give one "
-                                "of them")
+            check_resume_arguments(resume, case is not None or bool(set_), restart, cli=True)
             folder = output_folder_of(resume)  # (X/.checkpoint: the output folder X)
             if out is not None and Path(out).resolve() != folder.resolve():
                 raise CaseError(f"--resume {resume!r}: writes into {folder}/; -o {out} "
