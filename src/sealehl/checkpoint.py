@@ -148,8 +148,9 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
             ckpt = pickle.load(f)
     except (ImportError, AttributeError) as exc:  # classes that moved or left since it was written
         raise CaseError(f"resume {str(path)!r}: {file} was written by another sealehl version "
-                        f"(it names {type(exc).__name__}: {exc}); this is {__version__}: start "
-                        "the run again with --restart") from None
+                        f"or layout: it names what this one ({__version__}, checkpoint format "
+                        f"{FORMAT}) does not have ({type(exc).__name__}: {exc}); start the run "
+                        "again with --restart") from None
     except Exception as exc:  # noqa: BLE001  (a foreign or damaged file: what unpickling raised)
         raise CaseError(f"resume {str(path)!r}: the checkpoint {file} cannot be read "
                         f"({type(exc).__name__}: {exc})") from None

@@ -173,3 +173,18 @@ def test_linear_solver_choice_reaches_the_seal_model():
     assert build_model(case).linear.backend == ("pardiso" if pardiso_available() else "superlu")
     with pytest.raises(CaseError, match="linear_solver"):
         sealehl.load_case("test_rig", ['solver.linear_solver="umfpack"'])
+
+
+def test_pardiso_without_pypardiso_is_refused_before_the_run(tmp_path, monkeypatch):
+    # asking for pardiso where pypardiso does not import is an input error (exit 2 from the
+    # CLI), refused by the input checks before the output folder is touched
+    from sealehl.build import check_inputs
+    from sealehl.build import seal as build_seal
+
+    monkeypatch.setattr(build_seal, "pardiso_available", lambda: False)
+    case = sealehl.load_case("test_rig", ['solver.linear_solver="pardiso"'])
+    with pytest.raises(CaseError, match=r"solver.linear_solver = 'pardiso' needs pypardiso"):
+        check_inputs(case)
+    with pytest.raises(CaseError, match="needs pypardiso"):
+        sealehl.run(case, tmp_path / "out")
+    assert not (tmp_path / "out").exists()

@@ -302,5 +302,5 @@ def test_a_checkpoint_of_another_version_names_the_way_out(tmp_path):
     folder = tmp_path / "out" / FOLDER
     folder.mkdir(parents=True)
     (folder / FILE).write_bytes(b"csealehl.coupled\nSealState\n.")  # pickle: a global, stop
-    with pytest.raises(sealehl.CaseError, match=r"written by another sealehl version .*--restart"):
+    with pytest.raises(sealehl.CaseError, match=r"written by another sealehl version or layout.*--restart"):
         read_checkpoint(tmp_path / "out")

@@ -31,8 +31,10 @@ def check_inputs(case: Case) -> None:
     check_work(case, motion_for_case(case.motion).end_time)  # (reads the motion table)
     if case.geometry.kind != "slider":
         from .contact import contact_table_for_case  # (JAX: lazy)
+        from .seal import check_linear_solver
 
         require_sections(case, "run")
+        check_linear_solver(case)
         check_mesh(mesh_for_case(case), case)
         contact_table_for_case(case)  # (cached: the model's build reuses it)
 
