@@ -15,13 +15,13 @@ Nodal (tributary) areas, paper Eq. 3, at the current positions::
     A_i = L_i 2 pi r_i   (axisymmetric, r_i = y_i)
     L_i = (x_{i+1} - x_{i-1}) / 2
 
-At the ends of the film the missing neighbour is the node itself (half a segment). Two
-evaluations of the one definition: :func:`tributary_area`, one node from its neighbours, where
-the asperity and friction forces of a node are differentiated by AD node by node; and
-:func:`nodal_areas`, the whole film at once, where ``L_i`` is the film's control-volume length
-(:func:`sealehl.film.reynolds.control_lengths`) so that the fluid force ``p_i A_i`` acts on the
-area whose mass balance the film solves. They agree to rounding: the second forms L_i as
-``((x_i - x_{i-1}) + (x_{i+1} - x_i)) / 2``, which can differ from the first in the last bit.
+At the ends of the film the missing neighbour is the node itself (half a segment). L_i is
+the film's control-volume length (:func:`sealehl.film.reynolds.control_lengths`), so that the
+fluid force ``p_i A_i`` acts on the area whose mass balance the film solves, formed as
+``((x_i - x_{i-1}) + (x_{i+1} - x_i)) / 2``. It is evaluated in two shapes with the same
+floating-point operations, so both give the same bits (tested): :func:`tributary_area`, one node
+from its neighbours (the asperity and friction forces of a node are differentiated by AD node by
+node), and :func:`nodal_areas`, the whole film at once (the fluid forces).
 """
 
 from __future__ import annotations
@@ -61,10 +61,11 @@ class RigidRod:
         return rho - R, d / rho
 
 
-def tributary_length(x_prev, x_next):
-    """L_i = (x_{i+1} - x_{i-1}) / 2 [m] of paper Eq. 3 from the x coordinates of a node's
-    neighbours (the node itself where a neighbour is missing)."""
-    return 0.5 * (x_next - x_prev)
+def tributary_length(x_prev, x, x_next):
+    """L_i = ((x_i - x_{i-1}) + (x_{i+1} - x_i)) / 2 [m] of paper Eq. 3 from the x coordinates of
+    a node and its neighbours (the node itself where a neighbour is missing): the operations of
+    :func:`sealehl.film.reynolds.control_lengths`, node by node."""
+    return ((x - x_prev) + (x_next - x)) / 2
 
 
 def out_of_plane(r, axisymmetric: bool, width: float):
@@ -75,7 +76,7 @@ def out_of_plane(r, axisymmetric: bool, width: float):
 def tributary_area(xm, x, xp, axisymmetric: bool, width: float):
     """A_i [m^2] (paper Eq. 3) of one node from the current positions (2,) of its neighbour
     before, itself and its neighbour after (pure JAX; differentiable in all three)."""
-    return tributary_length(xm[0], xp[0]) * out_of_plane(x[1], axisymmetric, width)
+    return tributary_length(xm[0], x[0], xp[0]) * out_of_plane(x[1], axisymmetric, width)
 
 
 def neighbours(xy: jnp.ndarray) -> tuple[jnp.ndarray, jnp.ndarray]:

@@ -71,3 +71,24 @@ def test_capped_wall_is_c1_and_caps_the_stiffness():
     assert float(table.pressure_derivative(h)) == pytest.approx(-k, rel=1e-6)
     assert float(law.pressure_at(3 * h)) == float(table.pressure_at(3 * h))
     assert float(law.pressure_at(-1e-8)) > float(law.pressure_at(0.0)) > 0.0
+
+
+def test_nodal_areas_are_one_definition_in_both_shapes():
+    # paper Eq. 3 is evaluated node by node (asperity and friction forces, AD per node) and for
+    # the whole film (fluid forces): the same operations, so the same bits, plain and jitted
+    from sealehl._jax import jax, jnp
+    from sealehl.interface.geometry import neighbours, nodal_areas, tributary_area
+
+    rng = np.random.default_rng(7)
+    x = np.sort(rng.uniform(0.0, 2e-3, 41))
+    xy = jnp.asarray(np.column_stack([x, 1e-2 + rng.uniform(-1e-6, 1e-6, 41)]))
+    xm, xp = neighbours(xy)
+    for axisymmetric, width in ((False, 0.04), (True, 1.0)):
+        def per_node(xm, x, xp, a=axisymmetric, w=width):
+            return jax.vmap(lambda m, c, p: tributary_area(m, c, p, a, w))(xm, x, xp)
+
+        whole = np.asarray(nodal_areas(xy, axisymmetric, width))
+        assert np.array_equal(np.asarray(per_node(xm, xy, xp)), whole)
+        assert np.array_equal(np.asarray(jax.jit(per_node)(xm, xy, xp)), whole)
+        assert np.array_equal(np.asarray(jax.jit(nodal_areas, static_argnums=(1, 2))(
+            xy, axisymmetric, width)), whole)
