@@ -79,9 +79,8 @@ def simulate(
     """
     ckpt = None
     if resume is not None:
-        if case is not None or overrides:
-            raise CaseError("resume: the case comes from the checkpoint; give no case or "
-                            "overrides with it")
+        given = "a Checkpoint" if isinstance(resume, Checkpoint) else resume
+        check_resume_arguments(given, case is not None or bool(overrides), restart=False)
         ckpt = resume if isinstance(resume, Checkpoint) else read_checkpoint(resume)
         case = ckpt.case()
     if not isinstance(case, Case):

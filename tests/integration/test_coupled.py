@@ -179,9 +179,9 @@ def test_pardiso_without_pypardiso_is_refused_before_the_run(tmp_path, monkeypat
     # asking for pardiso where pypardiso does not import is an input error (exit 2 from the
     # CLI), refused by the input checks before the output folder is touched
     from sealehl.build import check_inputs
-    from sealehl.build import seal as build_seal
+    from sealehl.solver import linear
 
-    monkeypatch.setattr(build_seal, "pardiso_available", lambda: False)
+    monkeypatch.setattr(linear, "pardiso_available", lambda: False)
     case = sealehl.load_case("test_rig", ['solver.linear_solver="pardiso"'])
     with pytest.raises(CaseError, match=r"solver.linear_solver = 'pardiso' needs pypardiso"):
         check_inputs(case)

@@ -31,7 +31,6 @@ def check_inputs(case: Case) -> None:
     check_work(case, motion_for_case(case.motion).end_time)  # (reads the motion table)
     if case.geometry.kind != "slider":
         from .contact import contact_table_for_case  # (JAX: lazy)
-        from .seal import check_linear_solver
 
         require_sections(case, "run")
         check_linear_solver(case)
@@ -50,11 +49,25 @@ def build_model(case: Case):
 
         return build_slider(case, motion)
     require_sections(case, "run")
+    check_linear_solver(case)
     from .seal import build_seal  # (JAX: lazy)
 
     mesh = mesh_for_case(case)
     check_mesh(mesh, case)
     return build_seal(case, mesh, motion)
+
+
+def check_linear_solver(case: Case) -> None:
+    """CaseError if ``solver.linear_solver = "pardiso"`` cannot be had here (no pypardiso);
+    the solver module (JAX) is imported only for that question, off the checks' start-up."""
+    if case.solver.linear_solver != "pardiso":
+        return
+    from ..solver.linear import pardiso_available
+
+    if not pardiso_available():
+        raise CaseError("solver.linear_solver = 'pardiso' needs pypardiso (Intel MKL), which does "
+                        "not import here: pip install pypardiso (or sealehl[pardiso]), or use "
+                        "'superlu' or 'auto' (pardiso where it imports, else SuperLU)")
 
 
 def mesh_for_case(case: Case) -> Mesh:

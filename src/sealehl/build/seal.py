@@ -19,7 +19,6 @@ from ..materials import small_strain_moduli
 from ..models.seal import SealModel
 from ..models.setup import Numerics, SealSetup
 from ..protocol import Load, MotionProtocol, Mount, Rest
-from ..solver.linear import pardiso_available
 from .contact import contact_table_for_case
 from .film import film_parameters
 from .material import material_for_case
@@ -42,17 +41,8 @@ def friction_law(case: Case, area_ratio, l_c: float):
     return law(**parameters, k_t=fr.tangential_stiffness, smoothing=8, elastic_slip=slip)
 
 
-def check_linear_solver(case: Case) -> None:
-    """CaseError if ``solver.linear_solver = "pardiso"`` cannot be had here (no pypardiso)."""
-    if case.solver.linear_solver == "pardiso" and not pardiso_available():
-        raise CaseError("solver.linear_solver = 'pardiso' needs pypardiso (Intel MKL), which does "
-                        "not import here: pip install pypardiso (or sealehl[pardiso]), or use "
-                        "'superlu' or 'auto' (pardiso where it imports, else SuperLU)")
-
-
 def build_seal(case: Case, mesh: Mesh, motion: MotionProtocol) -> SealModel:
     """The coupled seal model of a meshed case (``mesh`` from its ``[geometry]``)."""
-    check_linear_solver(case)
     g = case.geometry
     material = material_for_case(case.material)
     E = small_strain_moduli(material)[2]

@@ -18,8 +18,8 @@ import numpy as np
 from pydantic import BeforeValidator, Discriminator, Field, Tag, model_validator
 
 from .. import geometry as geo
-from ..errors import CaseError, close_match_hint
-from .messages import unknown_key
+from ..errors import CaseError
+from .messages import not_allowed, unknown_key
 from .quantities import Angle, Coordinate, Length, Section, Text, Velocity
 
 #: Largest ratio of the gaps of a rigid pad (h_inlet / h_outlet, h_pocket / h_land).
@@ -337,10 +337,7 @@ def _check_geometry_kind(value: Any) -> Any:
     if isinstance(value, dict):
         kind = value.get("kind", "slider")
         if not isinstance(kind, str) or kind not in GEOMETRY_KINDS:
-            raise ValueError(
-                f"kind = {kind!r}: not allowed; allowed: {', '.join(map(repr, GEOMETRY_KINDS))}."
-                f"{close_match_hint(str(kind), GEOMETRY_KINDS)}"
-            )
+            raise ValueError(f"kind = {kind!r}: {not_allowed(str(kind), GEOMETRY_KINDS)}")
     return value
 
 

@@ -64,10 +64,7 @@ def error_lines(exc: ValidationError, root: type[BaseModel]) -> list[str]:
             allowed = err.get("ctx", {}).get("expected", "")
             value = err.get("input")
             options = [o.strip().strip("'") for o in str(allowed).replace(" or ", ",").split(",")]
-            lines.append(
-                f"{path} = {value!r}: not allowed; allowed: {allowed}."
-                f"{close_match_hint(str(value), options)}"
-            )
+            lines.append(f"{path} = {value!r}: {not_allowed(str(value), options)}")
         else:
             msg = err["msg"].removeprefix("Value error, ")
             value = err.get("input")
