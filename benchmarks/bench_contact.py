@@ -9,16 +9,19 @@ bundled ground-steel rod and for a 200-point tabulated spectrum, the case-level 
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from _timing import median_time
 
 from sealehl._jax import jax, jnp
 from sealehl.build.contact import contact_table_for_case, ground_steel_psd
 from sealehl.case import case_from_dict
-from sealehl.contact import persson
+from sealehl.contact import persson, table_arrays
 
 
 def main() -> None:
+    os.environ["SEALEHL_TABLE_CACHE"] = ""  # time the table's build, not a read from disk
     ground = ground_steel_psd()
     dense = ground.refined(50)  # ~200 points, like a measured spectrum
     E = 12.1e6
@@ -34,8 +37,9 @@ def main() -> None:
                      "D1": "0.0257 1/MPa"},
     })
 
-    def from_case():
+    def from_case():  # (the table cache of sealehl.table_cache is off: see main's first line)
         persson._CACHE.clear()
+        table_arrays._MEMO.clear()
         return contact_table_for_case(case)
 
     t_ground = median_time(lambda: table(ground))

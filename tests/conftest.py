@@ -19,3 +19,14 @@ REPO = Path(__file__).resolve().parents[1]
 def repo() -> Path:
     """The repository root."""
     return REPO
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _table_cache(tmp_path_factory):
+    """One folder of derived tables (:mod:`sealehl.table_cache`) for the whole session, under
+    pytest's temporary folder: the processes a test starts (the stationary child, the CLI)
+    read the tables the session built, and no test reads or writes the user's cache."""
+    patch = pytest.MonkeyPatch()
+    patch.setenv("SEALEHL_TABLE_CACHE", str(tmp_path_factory.mktemp("tables")))
+    yield
+    patch.undo()

@@ -7,7 +7,8 @@ Compiled XLA programs that took over 0.5 s to compile (the solid assembly and th
 interface Jacobian of a seal model: several seconds each) are kept on disk, so the next run of
 the same mesh starts without compiling. The folder is ``$SEALEHL_JAX_CACHE``, else
 ``$XDG_CACHE_HOME/sealehl/jax`` (``~/.cache/sealehl/jax``); ``SEALEHL_JAX_CACHE=""`` switches
-the cache off.
+the cache off. (The derived tables of a case are kept beside it, in ``tables/``:
+:mod:`sealehl.table_cache`, ``$SEALEHL_TABLE_CACHE``.)
 """
 
 from __future__ import annotations

@@ -14,6 +14,9 @@
 Relative file names in ``[rod]`` are resolved against ``base_dir`` when given, else the working
 directory (:func:`sealehl.case.load_case` has already made the names in a case file absolute,
 from the case file's folder).
+
+The two tables are kept on disk between runs (:func:`sealehl.table_cache.table_store`:
+``$SEALEHL_TABLE_CACHE``, by default ``~/.cache/sealehl/tables``; empty: off).
 """
 
 from __future__ import annotations
@@ -28,11 +31,13 @@ from ..case import Contact, Rod, resolve_input_file
 from ..contact import psd as _psd
 from ..contact import surfaces as _surfaces
 from ..contact.laws import ContactTable, NoContact
-from ..contact.persson import contact_curves, effective_modulus
+from ..contact.persson import effective_modulus
 from ..contact.rubber_friction import friction_coefficient
+from ..contact.table_arrays import persson_contact_table
 from ..errors import CaseError
 from ..io.tables import check_file_name, read_table
 from ..materials.hyperelastic import moduli_from_G_K, small_strain_moduli
+from ..table_cache import table_store
 from .material import material_for_case
 
 __all__ = [
@@ -241,7 +246,7 @@ def contact_table_for_case(case, base_dir: str | Path | None = None
     if psd is None:
         return NoContact()
     E_star, _ = contact_modulus_for_case(case)
-    return contact_curves(psd, E_star, contact.gamma, contact.form)
+    return persson_contact_table(psd, E_star, contact.gamma, contact.form, store=table_store())
 
 
 #: Sliding-speed table: the slowest speed excites ω τ_max = q1 v τ_max = this (relaxed to
@@ -288,7 +293,7 @@ def sliding_contact_for_case(case, max_speed: float, base_dir: str | Path | None
     key = repr((np.asarray(mat.g).tolist(), np.asarray(mat.tau).tolist(),
                 mat.long_term_shear_modulus, K))
     return sliding_contact_table(psd, modulus, v_min, v_max, SLIDING_ROWS_PER_DECADE,
-                                 contact.gamma, contact.form, key=key)
+                                 contact.gamma, contact.form, key=key, store=table_store())
 
 
 def friction_curve_for_case(case, velocity: np.ndarray, pressure: float,

@@ -8,6 +8,7 @@ from ..errors import CaseError
 from ..film.flow_factors import FlowFactorFactory, FlowFactorInputs, build_flow_factors
 from ..film.flow_factors import flow_factor_model as registry_entry
 from ..film.reynolds import FilmParameters
+from ..table_cache import table_store
 from .contact import contact_table_for_case, psd_for_case
 
 
@@ -33,7 +34,8 @@ def film_parameters(case: Case, p_ref: float) -> FilmParameters:
 
 def flow_factors_for_case(case: Case, base_dir=None):
     """(model or None, σ [m]): the case's flow-factor model and the rod's rms roughness it is
-    scaled with (0 for ``film.flow_factors = "none"``)."""
+    scaled with (0 for ``film.flow_factors = "none"``). A factory may keep its tables on disk
+    (:func:`sealehl.table_cache.table_store`)."""
     name = case.film.flow_factors
     entry = registry_entry(name)
     if entry is None:
@@ -54,7 +56,7 @@ def flow_factors_for_case(case: Case, base_dir=None):
                             "Persson's contact area: it needs contact.model = 'persson' (got "
                             "'none')")
     inputs = FlowFactorInputs(sigma=psd.rms_height, surface_pattern=case.film.surface_pattern,
-                              psd=psd, contact=contact)
+                              psd=psd, contact=contact, store=table_store())
     try:
         return build_flow_factors(name, inputs), psd.rms_height
     except ValueError as exc:

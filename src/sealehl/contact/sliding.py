@@ -62,12 +62,15 @@ from jax.scipy.special import erf as _erf_jax
 from scipy.special import erf as _erf_np
 
 from .._jax import jax, jnp
-from .laws import CappedWall, ContactTable, MeanSeparation
+from .capped_rows import capped_rows
+from .laws import ContactTable, MeanSeparation
 from .persson import DEFAULT_GAMMA, _brackets, _grid
 from .psd import PSD
+from .table_arrays import contact_table_arrays, contact_tables_from_arrays
 from .tables import HermiteTable, hermite_value
 
 __all__ = [
+    "SLIDING_TABLE_TAG",
     "SlidingContactTable",
     "SlidingModulus",
     "plane_strain_modulus",
@@ -189,7 +192,9 @@ class SlidingContactTable:
         if len(ls) < 2 or not np.allclose(np.diff(ls), ls[1] - ls[0], rtol=1e-9, atol=0.0):
             raise ValueError("SlidingContactTable needs at least two log-uniform speeds")
         rows = self.rows
-        caps = [CappedWall.of(r, self.k_max) if self.k_max is not None else None for r in rows]
+        caps = (capped_rows(rows, self.k_max) if self.k_max is not None
+                else [None] * len(rows))
+        object.__setattr__(self, "_caps", caps)  # (shared with SlidingMeanSeparation)
         stack = {
             "x": np.stack([r.log_pressure.x for r in rows]),
             "y": np.stack([r.log_pressure.y for r in rows]),
@@ -254,7 +259,7 @@ class SlidingMeanSeparation:
         law = self.law
         if law.k_max is None:
             raise ValueError("SlidingMeanSeparation needs a capped sliding law")
-        inv = [MeanSeparation(CappedWall.of(r, law.k_max))._inverse for r in law.rows]
+        inv = [MeanSeparation(c)._inverse for c in law._caps]
         m = max(len(t.x) for t in inv)
         xs, ys, ds = [], [], []
         for t in inv:  # pad on the linear continuation beyond the end: the same function
@@ -337,13 +342,21 @@ def _sliding(t, lv0, dlv, k_max, floor, h, speed):
 
 _CACHE: dict[str, SlidingContactTable] = {}
 
+#: Name and code version of the stored sliding table (:mod:`sealehl.table_cache`): bump it when
+#: the math of :func:`sliding_row` or :class:`SlidingModulus` changes.
+SLIDING_TABLE_TAG = "sliding-contact/1"
+
 
 def sliding_contact_table(psd: PSD, modulus: Callable, v_min: float, v_max: float,
                           per_decade: int = 4, gamma: float = DEFAULT_GAMMA,
-                          form: str = "corrected", key: str = "") -> SlidingContactTable:
+                          form: str = "corrected", key: str = "",
+                          store=None) -> SlidingContactTable:
     """Tabulate :func:`sliding_row` at speeds log-spaced from ``v_min`` to ``v_max`` [m/s]
     (``per_decade`` rows per decade, at least two) for the complex plane-strain modulus
-    ``modulus(ω)`` [Pa]. Cached per (PSD, ``key`` naming the modulus, speeds, gamma, form)."""
+    ``modulus(ω)`` [Pa]. Cached per (PSD, ``key`` naming the modulus, speeds, gamma, form) in
+    memory, and in ``store`` when one is given with a ``key``: any object with
+    ``cached(tag, parts, build) -> dict of arrays`` (:class:`sealehl.table_cache.TableStore`);
+    the rows are rebuilt from the stored numbers, equal bit for bit."""
     if not 0.0 < v_min < v_max:
         raise ValueError(f"needs 0 < v_min < v_max, got {v_min}, {v_max}")
     n = max(2, math.ceil(math.log10(v_max / v_min) * per_decade) + 1)
@@ -354,9 +367,19 @@ def sliding_contact_table(psd: PSD, modulus: Callable, v_min: float, v_max: floa
     hit = _CACHE.get(cache_key) if key else None
     if hit is not None:
         return hit
-    F = SlidingModulus.of(modulus, psd.q0 * v_min, psd.q1 * v_max)
-    rows = tuple(sliding_row(psd, F, float(v), gamma, form) for v in speeds)
-    table = SlidingContactTable(speeds, rows)
+
+    def build():
+        F = SlidingModulus.of(modulus, psd.q0 * v_min, psd.q1 * v_max)
+        rows = [sliding_row(psd, F, float(v), gamma, form) for v in speeds]
+        return {"speeds": speeds} | contact_table_arrays(rows)
+
+    if store is not None and key:
+        parts = (psd.q, psd.C, key, float(v_min), float(v_max), n, float(gamma), form)
+        arrays = store.cached(SLIDING_TABLE_TAG, parts, build)
+    else:
+        arrays = build()
+    table = SlidingContactTable(np.asarray(arrays["speeds"], float),
+                                contact_tables_from_arrays(arrays))
     if key:
         if len(_CACHE) > 16:
             _CACHE.clear()

@@ -41,15 +41,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 from scipy.special import ndtr, ndtri
 
 from .._jax import jnp
+from ..contact.laws import ContactTable
+from ..contact.table_arrays import contact_table_arrays
 from ..contact.tables import HermiteTable
 from .flow_factor_model import FlowFactorInputs, FlowFactorModel
 
-__all__ = ["SEALED_CONDUCTANCE", "bruggeman_truncated_gaussian", "couette_stress_factor",
-           "gap_distribution", "mean_gap", "persson_model"]
+__all__ = ["PERSSON_FACTORS_TAG", "SEALED_CONDUCTANCE", "bruggeman_truncated_gaussian",
+           "couette_stress_factor", "gap_distribution", "mean_gap", "persson_model",
+           "persson_tables"]
 
 #: Conductance left to a sealed contact (A/A0 ≥ 1/2), as a fraction of the smooth film's h³/12η:
 #: the pressure of trapped oil must stay determined in the Newton system. Not physics: 1e-6 of a
@@ -87,6 +89,8 @@ def bruggeman_truncated_gaussian(a: float) -> tuple[float, float]:
 
     if a <= 0.0 or f(-80.0) <= 0.0:
         return 0.0, 0.0
+    from scipy.optimize import brentq  # (0.3 s to import: only when a table is built)
+
     top = math.log(max(float(np.max(t3)), 1.0)) + 5.0
     kappa = math.exp(brentq(f, -80.0, top, xtol=1e-13, rtol=1e-13))
     den = contact / kappa + float(np.sum(w / (t3 + kappa)))
@@ -101,6 +105,8 @@ def gap_distribution(ubar: float, area: float, sigma: float) -> tuple[float, flo
     a = -float(ndtri(area))  # accurate for a tiny contact fraction
     s = ubar / float(mean_gap(a))
     if s > sigma:  # far from contact: the rod's own roughness, a from the mean gap
+        from scipy.optimize import brentq
+
         s = sigma
         a = brentq(lambda x: float(mean_gap(x)) * sigma - ubar, -40.0, ubar / sigma + 40.0,
                    xtol=1e-14)
@@ -129,12 +135,52 @@ def _factors(H: np.ndarray, area: np.ndarray):
     return phi_p, phi_s, phi_c
 
 
+#: Name and code version of the stored flow-factor tables (:mod:`sealehl.table_cache`): bump
+#: it when the math of :func:`_factors` or of the knots below changes.
+PERSSON_FACTORS_TAG = "persson-flow-factors/1"
+
+
+def _law_numbers(law):
+    """The numbers that fix Persson's A/A0(h) of a contact table (None for another law: its
+    factors are then not stored)."""
+    if not isinstance(law, ContactTable):
+        return None
+    return tuple(sorted(contact_table_arrays([law]).items()))
+
+
+def persson_tables(inputs: FlowFactorInputs, per_decade: int = 40, H_range=(1e-4, 1e3)
+                   ) -> dict[str, np.ndarray]:
+    """The knots H = ū/σ and the factors φ_p (with the sealed conductance), φ_s and φ_c of
+    :func:`persson_model` there, as arrays."""
+    sigma = inputs.sigma
+    law = inputs.contact
+
+    def area(H):
+        return np.asarray(law.area_at(np.asarray(H, float) * sigma), float)
+
+    points = round(per_decade * np.log10(H_range[1] / H_range[0])) + 1
+    H = np.geomspace(*H_range, points)
+    A = area(H)
+    if A[0] > 0.5 > A[-1]:  # the percolation point as a knot: the kink of phi_p is there
+        from scipy.optimize import brentq
+
+        Hc = brentq(lambda x: float(area(np.array([x]))[0]) - 0.5, H[0], H[-1], xtol=1e-12)
+        H = np.union1d(H, [Hc])
+        A = area(H)
+    phi_p, phi_s, phi_c = _factors(H, A)
+    phi_p = SEALED_CONDUCTANCE + (1.0 - SEALED_CONDUCTANCE) * phi_p
+    return {"H": H, "phi_p": phi_p, "phi_s": phi_s, "phi_c": phi_c}
+
+
 def persson_model(inputs: FlowFactorInputs, per_decade: int = 40, H_range=(1e-4, 1e3)
                   ) -> FlowFactorModel:
     """The effective-medium model of a rod spectrum and contact law: φ_p and φ_s tabulated at
     ``per_decade`` log-spaced H = ū/σ per decade in ``H_range`` (and the percolation point),
     each a monotone C¹ interpolant (``HermiteTable``); held at the end values outside the
-    range (below it the contact is sealed: φ_p there is the sealed conductance)."""
+    range (below it the contact is sealed: φ_p there is the sealed conductance). The tables
+    (:func:`persson_tables`) are kept in ``inputs.store`` when it is given (any object with
+    ``cached(tag, parts, build) -> dict of arrays``) and the law is a contact table; the model
+    is rebuilt from the stored numbers, equal bit for bit."""
     sigma = inputs.sigma
     law = inputs.contact
     if law is None or not hasattr(law, "area_at"):
@@ -144,18 +190,18 @@ def persson_model(inputs: FlowFactorInputs, per_decade: int = 40, H_range=(1e-4,
     if hit is not None and hit[0] is law:  # the contact tables are cached objects themselves
         return hit[1]
 
-    def area(H):
-        return np.asarray(law.area_at(np.asarray(H, float) * sigma), float)
+    def build():
+        return persson_tables(inputs, per_decade, H_range)
 
-    points = round(per_decade * np.log10(H_range[1] / H_range[0])) + 1
-    H = np.geomspace(*H_range, points)
-    A = area(H)
-    if A[0] > 0.5 > A[-1]:  # the percolation point as a knot: the kink of phi_p is there
-        Hc = brentq(lambda x: float(area(np.array([x]))[0]) - 0.5, H[0], H[-1], xtol=1e-12)
-        H = np.union1d(H, [Hc])
-        A = area(H)
-    phi_p, phi_s, phi_c = _factors(H, A)
-    phi_p = SEALED_CONDUCTANCE + (1.0 - SEALED_CONDUCTANCE) * phi_p
+    store = getattr(inputs, "store", None)
+    numbers = _law_numbers(law) if store is not None else None
+    if numbers is None:
+        arrays = build()
+    else:
+        parts = (float(sigma), int(per_decade), tuple(float(x) for x in H_range), numbers)
+        arrays = store.cached(PERSSON_FACTORS_TAG, parts, build)
+    H, phi_p, phi_s, phi_c = (np.asarray(arrays[k], float) for k in ("H", "phi_p", "phi_s",
+                                                                      "phi_c"))
     # phi_p rises with H (monotone); phi_s is tabulated as H - phi_s = h_c/sigma, rising too
     p_table = HermiteTable.monotone(H, phi_p, np.gradient(phi_p, H))
     c = H - phi_s

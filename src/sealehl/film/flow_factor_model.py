@@ -57,13 +57,16 @@ class FlowFactorModel:
 
 class FlowFactorInputs(NamedTuple):
     """What a factory may read to build a model (SI): the rod's rms roughness σ [m], Peklenik's
-    surface-pattern parameter γ [-], the rod's spectrum (``sealehl.contact.psd.PSD``) and the
-    asperity contact law (``area_at(h)`` = Persson's A/A0 at mean separation h)."""
+    surface-pattern parameter γ [-], the rod's spectrum (``sealehl.contact.psd.PSD``), the
+    asperity contact law (``area_at(h)`` = Persson's A/A0 at mean separation h) and where a
+    factory may keep its tables between runs (``store.cached(tag, parts, build)``, see
+    :mod:`sealehl.table_cache`; None: built in memory)."""
 
     sigma: float
     surface_pattern: float = 1.0
     psd: Any = None
     contact: Any = None
+    store: Any = None
 
 
 @dataclass(frozen=True)
