@@ -19,8 +19,8 @@ import scipy.sparse.linalg as spla
 from _timing import median_time
 
 import sealehl
-from sealehl.build import build_model
-from sealehl.solver.stepping import StepControl, run_steps
+from sealehl.build import build_model, step_control
+from sealehl.solver.stepping import run_steps
 from sealehl.stationary import stationary_variant
 
 
@@ -43,12 +43,10 @@ def stages() -> None:
         state = model.initial_state()
         t2 = time.perf_counter()
         floor = _floor(model, state)
-        c = case.solver
         model.initial_state = lambda s=state: s
         steps = its = 0
         t3 = time.perf_counter()
-        for info in run_steps(model, model.motion.end_time, StepControl(c.dt_initial, c.dt_max,
-                                                                  c.dt_min), model.motion.kinks):
+        for info in run_steps(model, model.motion.end_time, step_control(case), model.motion.kinks):
             steps += 1
             its += info.iterations
         t4 = time.perf_counter()

@@ -24,18 +24,17 @@ import time
 import numpy as np
 
 import sealehl
-from sealehl.build import build_model
+from sealehl.build import build_model, step_control
 from sealehl.solver.linear import pardiso_available
-from sealehl.solver.stepping import StepControl, run_steps
+from sealehl.solver.stepping import run_steps
 
 
 def one_run(backend: str) -> dict:
     case = sealehl.load_case(None, ["output.frames=0", f"solver.linear_solver={backend!r}"])
     model = build_model(case)
-    c = case.solver
     t0 = time.perf_counter()
     times, friction = [], []
-    for info in run_steps(model, model.motion.end_time, StepControl(c.dt_initial, c.dt_max, c.dt_min),
+    for info in run_steps(model, model.motion.end_time, step_control(case),
                           model.motion.kinks):
         times.append(info.time)
         friction.append(model.outputs(info.state, info.time)["friction_force"])

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from .build import build_model, check_inputs
+from .build import build_model, check_inputs, step_control
 from .build.motion import end_time
 from .case import Case, case_to_toml, load_case
 from .checkpoint import FILE as CHECKPOINT_FILE
@@ -32,7 +32,7 @@ from .io.vtu import VTUSeries, stress_cell_data
 from .outdir import OutputLock, os_reason, remove_stale_temp
 from .progress import ProgressBar
 from .results import Recorder, frame_times
-from .solver.stepping import StepControl, StepInfo, run_steps
+from .solver.stepping import StepInfo, run_steps
 from .stationary import StationaryProcess, stationary_variant
 
 
@@ -113,8 +113,7 @@ def simulate(
         saver.recorder, saver.fields = recorder, fields
         if start is not None:
             saver.position = start
-    control = StepControl(case.solver.dt_initial, case.solver.dt_max, case.solver.dt_min,
-                          max_steps=case.solver.max_steps)
+    control = step_control(case)
     failure = ckpt.failure if finished else None
     interrupted = False
     with INTERRUPTS:

@@ -136,7 +136,8 @@ def stationary_variant(case: Case) -> Case:
     state, the same solid and fluid loads at t = 0; only then does the film lose its storage
     term. The rested film's fluid fraction carries over as it is; the clamp rows then set
     theta = 1 in the first step of the motion (the clamp film is full wherever it is not at
-    the cavitation pressure, and without a storage term theta_old enters nothing)."""
+    the cavitation pressure, and without a storage term theta_old enters nothing). Its steps
+    follow Newton's rule (``solver.error_tolerance`` unset, see below)."""
     film = case.film.model_copy(update={"transient": False, "relative_velocity": "rod",
                                         "cavitation": "clamp"})
     # the main run's stages: its transient film ("transient": the mass-conserving film with
@@ -150,5 +151,10 @@ def stationary_variant(case: Case) -> Case:
     # no animation frames: landing on 30 extra times cost the clamp-cavitation Newton many
     # failed steps (148 s instead of 46 s for the rig); its snapshots are kept for profiles.png
     output = case.output.model_copy(update={"compare_stationary": False, "frames": 0})
+    # Newton's rule for its steps: near v = 0 this variant is limited by Newton, not by the
+    # error (steps past ~10 us fail; with solver.error_tolerance = 1e-2 the default's motion
+    # ran for over 23 min against 42 s, docs/performance.md), and its film has no storage
+    # whose error could be controlled
+    solver = case.solver.model_copy(update={"error_tolerance": None})
     return case.model_copy(update={"film": film, "load": load, "output": output,
-                                   "title": f"{case.title} (stationary)"})
+                                   "solver": solver, "title": f"{case.title} (stationary)"})

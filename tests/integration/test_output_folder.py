@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -196,11 +197,12 @@ def test_resume_names_the_output_folder_and_empty_out_is_refused(tmp_path):
     proc = _run("run", "--resume", str(out / ".checkpoint"), "-o", str(out), "--no-progress",
                 "--no-plots")
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip() == f"results written to {out}/"
+    assert re.fullmatch(rf"results written to {re.escape(str(out))}/ \(wall time [\d.]+ s, \d+ "
+                        r"steps\)", proc.stdout.strip()), proc.stdout
     _interrupted_run(out)
     proc = _run("run", "--resume", str(out / ".checkpoint") + "/", "--no-progress",
                 "--no-plots")
-    assert proc.returncode == 0 and proc.stdout.strip() == f"results written to {out}/"
+    assert proc.returncode == 0 and proc.stdout.startswith(f"results written to {out}/ (wall time")
     proc = _run("run", "--resume", str(out), "-o", str(tmp_path / "other"), "--no-progress")
     assert proc.returncode == 2 and "names another folder" in proc.stderr
     cwd = tmp_path / "cwd"

@@ -2,6 +2,7 @@
 
 - :func:`build_model` — the rigid-pad film model (:mod:`.slider`) or the coupled seal model
   (:mod:`.seal`, with its mesh from :func:`mesh_for_case`)
+- :func:`step_control` — the time-step rules of ``[solver]``
 - :func:`check_inputs` — the checks of :func:`build_model` that read the user's files or refuse
   a size, without building the model
 - :mod:`.motion` (``[motion]`` and its end time), :mod:`.material` (``[material]``),
@@ -20,7 +21,26 @@ from ..geometry import Mesh
 from .budget import check_mesh, check_work
 from .motion import motion_for_case
 
-__all__ = ["build_model", "check_inputs", "mesh_for_case"]
+__all__ = ["build_model", "check_inputs", "mesh_for_case", "step_control"]
+
+
+def check_error_control(case: Case) -> None:
+    """Error control (``solver.error_tolerance``) needs the seal model's error estimates."""
+    tol = case.solver.error_tolerance
+    if tol is not None and case.geometry.kind == "slider":
+        raise CaseError(f"solver.error_tolerance = {tol:g}: error-controlled steps need the "
+                        "seal model's error estimates; the rigid pad (geometry.kind = "
+                        "'slider') steps by Newton's iteration count: remove the key")
+
+
+def step_control(case: Case):
+    """The motion's step rules (:class:`~sealehl.solver.stepping.StepControl`) of a case's
+    ``[solver]``: step limits, the step budget and the error tolerance."""
+    from ..solver.stepping import StepControl
+
+    c = case.solver
+    return StepControl(c.dt_initial, c.dt_max, c.dt_min, max_steps=c.max_steps,
+                       error_tolerance=c.error_tolerance)
 
 
 def check_inputs(case: Case) -> None:
@@ -29,6 +49,7 @@ def check_inputs(case: Case) -> None:
     (CaseError; :func:`~sealehl.simulation.run` calls it before it touches the output folder
     and starts the stationary run, then builds the model while that run starts)."""
     check_work(case, motion_for_case(case.motion).end_time)  # (reads the motion table)
+    check_error_control(case)
     if case.geometry.kind == "slider" and case.geometry.profile == "table":
         from .slider import gap_table_for_case
 
@@ -48,6 +69,7 @@ def build_model(case: Case):
     A case whose estimated work exceeds its ``solver`` limits is refused first (CaseError)."""
     motion = motion_for_case(case.motion)
     check_work(case, motion.end_time)
+    check_error_control(case)
     if case.geometry.kind == "slider":
         from .slider import build_slider  # (JAX: lazy)
 

@@ -52,6 +52,11 @@ class Solver(Section):
     linear_solver: Literal["superlu", "pardiso", "auto"] = Field(
         "superlu", description="sparse direct solver of the seal model's Newton: SuperLU, or "
         "MKL pardiso (needs pypardiso; 'auto': pardiso where it imports)")
+    error_tolerance: float | None = Field(
+        None, gt=0.0, lt=1.0, description="error-controlled time steps (seal model): the "
+        "largest relative local error of a step (solid displacements over 1 um, the film "
+        "content theta h over itself + 1 um), e.g. 1e-2; unset: the step grows when Newton "
+        "converges in a few iterations")
 
     @model_validator(mode="after")
     def _check_steps(self) -> Solver:

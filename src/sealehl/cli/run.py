@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -35,6 +36,7 @@ def run_command(
     """Simulate a case and write results.nc, timeseries.csv and plots to the output folder."""
     from ..simulation import check_resume_arguments, run  # (JAX: imported when a run starts)
 
+    started = time.perf_counter()
     try:
         if out == "":
             raise CaseError("-o/--out '': an empty folder name; give a folder, e.g. -o out")
@@ -64,14 +66,22 @@ def run_command(
         raise typer.Exit(1) from None
     if ds.attrs.get("status") == "failed":
         typer.echo(f"simulation failed: {ds.attrs['failure']}", err=True)
-        typer.echo(f"results up to the failure written to {out}/ (marked failed)", err=True)
+        typer.echo(f"results up to the failure written to {out}/ (marked failed; "
+                   f"{_wall(started)})", err=True)
         raise typer.Exit(1)
     if ds.attrs.get("stationary_status") == "failed":
         typer.echo(f"stationary comparison run failed: {ds.attrs['stationary_failure']}",
                    err=True)
         typer.echo(f"results written to {out}/ (the stationary group marked failed)", err=True)
         raise typer.Exit(1)
-    typer.echo(f"results written to {out}/")
+    typer.echo(f"results written to {out}/ ({_wall(started)}, {ds.sizes.get('time', 0) - 1} "
+               "steps)")
+
+
+def _wall(started: float) -> str:
+    """The wall time since ``started`` (time.perf_counter), e.g. "wall time 1 min 23.4 s"."""
+    s = time.perf_counter() - started
+    return f"wall time {int(s // 60)} min {s % 60:.1f} s" if s >= 60 else f"wall time {s:.1f} s"
 
 
 @app.command("validate")

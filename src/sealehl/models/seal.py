@@ -53,7 +53,7 @@ from ..solid.system import SolidSystem
 from ..solver.integrators import GeneralizedAlpha
 from ..solver.linear import linear_solver
 from ..solver.newton import ScaledIncrement, newton
-from . import seal_outputs, stages
+from . import seal_errors, seal_outputs, stages
 from .setup import Numerics, SealSetup
 
 
@@ -75,6 +75,7 @@ class SealState:
     outputs: dict = field(default_factory=dict)
     profiles: dict = field(default_factory=dict)
     u: np.ndarray | None = None  # full nodal displacements (N, 2)
+    content_rate: np.ndarray | None = None  # d(theta h)/dt of the film nodes over the step
 
 
 class SealModel:
@@ -167,6 +168,7 @@ class SealModel:
         self._length_scale = (float(np.min(np.diff(X[self.film_nodes, 0])))
                               if numerics.length_scale is None else float(numerics.length_scale))
         self._X_film = X[self.film_nodes]
+        self._error_scale = seal_errors.displacement_scales(self)
         self.verbose = False
         # force scale of the residual rows: the load, or for a squeeze the force that strains the
         # film zone by squeeze/diameter
@@ -319,6 +321,11 @@ class SealModel:
         new = self._accept(state, Z, aux, t_new, dt, inertia, self.interface)
         return new, its
 
+    def local_errors(self, old: SealState, new: SealState) -> list[tuple[float, int]]:
+        """The relative local errors of a step (error control,
+        :func:`sealehl.models.seal_errors.local_errors`)."""
+        return seal_errors.local_errors(self, old, new)
+
     def _accept(self, old: SealState, Z, aux, t, dt, inertia, interface) -> SealState:
         solid_aux, v_loc, inp = aux
         z = Z[: self.n_eq]
@@ -338,11 +345,15 @@ class SealModel:
         outputs, profiles = seal_outputs.step_outputs(
             self, interface.profiles(v_loc, inp), solid_aux, inp, fl, float(Z[-1]), t,
             f_inertia_y, x_film, u)
+        rate = None
+        if dt > 0 and "film_thickness" in old.profiles and "film_thickness" in profiles:
+            rate = (fl[:, 1] * profiles["film_thickness"]
+                    - old.theta * old.profiles["film_thickness"]) / dt
         return SealState(
             z=z, v=v_new, a=a_new, material=solid_aux["state"],
             contact=solid_aux.get("contact_state", old.contact), p=fl[:, 0], theta=fl[:, 1],
             ubar=float(Z[-1]), x_film=x_film, time=t, dt=dt, outputs=outputs,
-            profiles=profiles, u=u,
+            profiles=profiles, u=u, content_rate=rate,
         )
 
     # ------------------------------------------------------------------ recorder protocol

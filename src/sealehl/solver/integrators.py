@@ -98,6 +98,17 @@ class GeneralizedAlpha:
         am = self.alpha_m
         return M @ ((1.0 - am) * a1 + am * a)
 
+    @property
+    def error_constant(self) -> float:
+        """C of the local displacement error ``C dt^3 u'''``: ``beta - 1/6 + (alpha_m -
+        alpha_f)/2`` (docs/theory/coupled.md; 1/12 for the trapezoidal rule)."""
+        return self.beta - 1.0 / 6.0 + 0.5 * (self.alpha_m - self.alpha_f)
+
+    def local_error(self, a1, a, dt: float) -> np.ndarray:
+        """The local displacement error of a step, ``|C| dt^2 (a_{n+1} - a_n)`` (the
+        Zienkiewicz & Xie 1991 estimate, written for the alpha family; behaves as dt^3)."""
+        return abs(self.error_constant) * dt * dt * (np.asarray(a1) - np.asarray(a))
+
     def initial_acceleration(self, fun: Callable, M, z, t: float = 0.0) -> np.ndarray:
         """a_0 = -M^-1 r(u_0, t_0) (needs a non-singular M)."""
         r, _, _ = fun(z, t)
@@ -138,6 +149,14 @@ def quasi_static_step(fun: Callable, z, t: float, dt: float, **newton_kw) -> New
     """One quasi-static step: solve r(z_{n+1}, t + dt) = 0 from z_n."""
     return newton(lambda w: fun(w, t + dt), np.asarray(z, dtype=float),
                   **residual_norm_options(**newton_kw))
+
+
+def backward_euler_local_error(rate1, rate, dt: float) -> np.ndarray:
+    """The local error of a backward Euler step, ``dt/2 (rate1 - rate)`` = ``dt^2 x''/2``, from
+    the rates (Delta x / Delta t) of this step and the last: backward Euler's rate is the
+    derivative at the step's end, so the two rates lie one step ``dt`` apart whatever the last
+    step's length (behaves as dt^2)."""
+    return 0.5 * dt * (np.asarray(rate1) - np.asarray(rate))
 
 
 def wbz_coefficients(rho_inf: float) -> tuple[float, float, float]:

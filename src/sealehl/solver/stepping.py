@@ -5,7 +5,10 @@ step, and tells the rule whether Newton converged (and how easily); the rule cut
 step, or gives up by raising. The rules of sealehl's stages:
 
 - :class:`TimeSteps` — the motion (:func:`run_steps`): adaptive time steps that land exactly on
-  protocol kinks and output times, shrink when Newton fails and grow when it converges quickly;
+  protocol kinks and output times and shrink when Newton fails; they grow when Newton converges
+  quickly, or, under error control (``StepControl.error_tolerance``), follow the model's
+  estimate of the local time-discretisation error (:meth:`TimeSteps.judge`): a step whose
+  estimate exceeds the tolerance is rejected and retried shorter;
 - :class:`RestSteps` — a rest at constant load (quasi-static): steps double while Newton
   converges easily, are quartered when it fails;
 - :class:`LoadLevels` — a mount through given load levels: a failed level is bisected;
@@ -27,7 +30,10 @@ from ..errors import ConvergenceError, SimulationError
 
 
 class SteppableModel(Protocol):
-    """What the stepper needs of a model."""
+    """What the stepper needs of a model. Error control needs one more method,
+    ``local_errors(old, new) -> [(error, k), ...]``: estimates of the local error of the step
+    from ``old`` to ``new`` (in the unit of ``StepControl.error_tolerance``), each behaving as
+    dt**k."""
 
     def initial_state(self) -> Any: ...
 
@@ -48,6 +54,7 @@ class StepperState:
     index: int
     attempts: int = 0
     stop: int = 0  # index of the next stop (landmark or output time)
+    restart: bool = False  # error control: the last step crossed a jump, skip its estimate
 
 
 @dataclass
@@ -75,6 +82,17 @@ class StepControl:
     easy_iterations: int = 4
     max_steps: int = 1_000_000
     max_attempts: int = 4_000_000
+    #: error control: the largest local error estimate a step may have (None: steps follow
+    #: Newton's iteration count); the next step is ``safety (tol / err)**(1/k)`` times the last,
+    #: within ``[min_factor, max_factor]``
+    error_tolerance: float | None = None
+    safety: float = 0.9
+    min_factor: float = 0.2
+    max_factor: float = 2.0
+
+
+class StepRejected(ConvergenceError):
+    """A converged step whose local error estimate exceeds the tolerance."""
 
 
 def _merge_times(times: Iterable[float], t_end: float) -> np.ndarray:
@@ -127,13 +145,55 @@ class TimeSteps:
     (kinks and output times) up to ``t_end``; its position is a :class:`StepperState`."""
 
     def __init__(self, control: StepControl, stops: np.ndarray, t_end: float,
-                 at: StepperState) -> None:
+                 at: StepperState, estimate: Callable | None = None) -> None:
         self.control, self.stops, self.t_end = control, stops, t_end
         self.dt, self.index = float(at.dt), int(at.index)
         self.attempts, self.k = int(at.attempts), int(at.stop)
+        self.restart = bool(getattr(at, "restart", False))
+        self.jumps = 0  # steps accepted across a jump (error control)
+        self._rejected: tuple[float, float, float] | None = None  # (t, dt, error) first rejected
+        self.estimate = estimate if control.error_tolerance is not None else None
+        self.factor = 1.0  # error control: the step factor of the last judged step
+        self.error = 0.0  # and its error over the tolerance
+
+    def judge(self, old: Any, new: Any, t: float, t_new: float) -> None:
+        """Error control: the step from ``old`` at ``t`` to ``new`` at ``t_new`` converged;
+        from the model's local error estimates set the factor of the next step, and raise
+        :class:`StepRejected` when the largest estimate exceeds the tolerance. Accepted as it
+        is: a step at ``dt_min``, and a step across a jump (the error does not fall as the step
+        is cut: after a 4 x cut it is still at least half the first rejected one's; a state
+        that jumps, e.g. at t = 0 of a model started from another's state). The estimate of
+        the step after a jump is skipped (its history lies across the jump)."""
+        if self.estimate is None:
+            return
+        c = self.control
+        dt = t_new - t
+        if self.restart:
+            self.restart, self.factor, self.error = False, 1.0, 0.0
+            return
+        tol = float(c.error_tolerance)
+        factor, worst = c.max_factor, 0.0
+        for err, k in self.estimate(old, new):
+            ratio = float(err) / tol
+            worst = max(worst, ratio)
+            if ratio > 0.0:
+                factor = min(factor, c.safety * ratio ** (-1.0 / k))
+        self.factor, self.error = max(factor, c.min_factor), worst
+        if worst <= 1.0 or dt <= c.dt_min * (1 + 1e-12):
+            return
+        first = self._rejected
+        if first is not None and first[0] == t:
+            if dt <= 0.25 * first[1] and worst >= 0.5 * first[2]:
+                self.jumps += 1
+                self.restart, self.factor = True, 1.0
+                return
+            self.factor = min(self.factor, 0.5)  # a second rejection: cut harder
+        else:
+            self._rejected = (t, dt, worst)
+        raise StepRejected(f"local error {worst:.3g} x the tolerance {tol:.3g}")
 
     def position(self, t: float) -> StepperState:
-        return StepperState(t, self.dt, self.index, self.attempts, self.k)
+        return StepperState(t, self.dt, self.index, self.attempts, self.k, self.restart)
 
     def propose(self, t: float) -> tuple[float, float] | None:
         control, stops = self.control, self.stops
@@ -163,6 +223,9 @@ class TimeSteps:
 
     def failed(self, t: float, t_new: float, exc: ConvergenceError) -> None:
         control = self.control
+        if isinstance(exc, StepRejected):
+            self.dt = max((t_new - t) * self.factor, control.dt_min)
+            return
         # final once the step cannot get smaller: the proposal was already at dt_min (the
         # landed step t_new - t may exceed dt_min by rounding, or by landing on a stop
         # less than 1.01 dt_min away), or the attempted step was at most dt_min
@@ -178,7 +241,18 @@ class TimeSteps:
         used = t_new - t
         self.index += 1
         # the next proposal (before the yield, so that the step carries the whole position)
-        if iterations <= control.easy_iterations:
+        if self.estimate is not None:
+            # the error's factor, no growth after a hard Newton solve (as without error
+            # control: a step that grows past Newton's reach fails and is cut by 4); a step cut
+            # short to land on a stop does not judge the proposal it replaced: the proposal
+            # stands unless this step's error asks for less
+            factor = self.factor if iterations <= control.easy_iterations else min(self.factor, 1.0)
+            grown = used * factor
+            short = used < self.dt * (1 - 1e-9)
+            dt = (min(self.dt, grown) if factor < 1.0 else max(self.dt, grown)) \
+                if short else grown
+            self.dt = min(max(dt, control.dt_min), control.dt_max)
+        elif iterations <= control.easy_iterations:
             self.dt = min(max(self.dt, used) * control.grow, control.dt_max)
         else:
             self.dt = max(used, control.dt_min)
@@ -289,12 +363,21 @@ def run_steps(
     stops = _merge_times(list(landmarks) + list(outputs), t_end)
     if start is None:
         state = model.initial_state()
-        at = StepperState(0.0, control.dt_initial, 0, 0, 0)
+        # (restart: the first step has no history of the motion to estimate its error from)
+        at = StepperState(0.0, control.dt_initial, 0, 0, 0, restart=True)
         yield StepInfo(0, 0.0, 0.0, 0, state, 0.0 in outputs, at)
     else:
         state, at = start
-    rule = TimeSteps(control, stops, t_end, at)
-    for t, dt, new, its in advance(rule, lambda st, t0, t1, _dt: model.step(st, t0, t1),
-                                   state, float(at.time)):
+    rule = TimeSteps(control, stops, t_end, at, getattr(model, "local_errors", None))
+    if control.error_tolerance is not None and rule.estimate is None:
+        raise SimulationError(f"{type(model).__name__} has no local error estimate: error "
+                              "control (solver.error_tolerance) is not available for it")
+
+    def solve(st, t0, t1, _dt):
+        new, its = model.step(st, t0, t1)
+        rule.judge(st, new, t0, t1)
+        return new, its
+
+    for t, dt, new, its in advance(rule, solve, state, float(at.time)):
         yield StepInfo(rule.index, t, dt, its, new,
                        any(abs(t - o) <= 1e-12 * max(1, o) for o in outputs), rule.position(t))

@@ -13,10 +13,11 @@ import pytest
 
 import sealehl
 from sealehl import output_variables
+from sealehl.build import step_control
 from sealehl.io.netcdf import load_results
 from sealehl.io.results_folder import write_results
 from sealehl.results import Recorder, frame_times
-from sealehl.solver.stepping import StepControl, run_steps
+from sealehl.solver.stepping import run_steps
 
 FAST_WEDGE = ["geometry.nodes=41", "solver.dt_max=0.25", "solver.dt_initial=0.25",
               "output.frames=3"]
@@ -59,9 +60,7 @@ def _run(case, model):
     """What :func:`sealehl.simulate` does with a model: step it, record every step."""
     t_end = model.motion.end_time
     recorder = Recorder(model, case.output.snapshots, frame_times(t_end, case.output.frames))
-    control = StepControl(case.solver.dt_initial, case.solver.dt_max, case.solver.dt_min,
-                          max_steps=case.solver.max_steps)
-    for info in run_steps(model, t_end, control, model.motion.kinks, case.output.snapshots):
+    for info in run_steps(model, t_end, step_control(case), model.motion.kinks, case.output.snapshots):
         recorder(info)
     return recorder.dataset({"case_title": case.title})
 
