@@ -1,7 +1,7 @@
 """Mesh convergence of the default case (issue 14): start-up, breakaway and the film at 30 mm/s.
 
     .venv/bin/python benchmarks/convergence_default_mesh.py [--mesh 80 40 20] [--dt 2.5]
-        [--json FILE] [--combine A.json ...] [--save DIR]
+        [--json FILE] [--combine A.json ...] [--save DIR] [--set KEY=VALUE ...]
 
 Runs the bundled default case (``sealehl run`` without a case: the ground-steel rod, the 30 s
 rest, the sliding-speed contact modulus, Persson flow factors) over the first second of its
@@ -43,7 +43,9 @@ level stands in for phi_ext and the row says so.
 ``--json FILE`` writes every run (with the code's commit and path) and the analysis, after
 each run too; ``--combine`` reads runs from earlier JSON files (results are deterministic, so
 levels run in separate invocations combine), runs only the levels not in them, and reports all
-together.
+together. ``--set KEY=VALUE`` (repeatable) adds case overrides to every run (for example
+``--set film.couette_gap=central``, the film's former Couette gap); they are recorded with
+each run, and only combined runs with the same overrides are reused.
 """
 
 from __future__ import annotations
@@ -143,15 +145,17 @@ def _commit() -> str:
     return f"{out or '?'} ({os.path.dirname(sealehl.__file__)})"
 
 
-def single(mesh_um: float, dt_ms: float, save: str | None = None) -> dict:
+def single(mesh_um: float, dt_ms: float, save: str | None = None,
+           extra: list[str] | None = None) -> dict:
     """One run of the default case's first second; the measured quantities as a dict.
 
-    ``save``: also write the run's Dataset to this NetCDF file (to look at the history).
+    ``save``: also write the run's Dataset to this NetCDF file (to look at the history);
+    ``extra``: further case overrides (``--set``).
     """
     import sealehl
 
     overrides = [*BASE_OVERRIDES, f"geometry.contact_element_size={mesh_um * 1e-6!r}",
-                 f"solver.dt_max={dt_ms * 1e-3!r}"]
+                 f"solver.dt_max={dt_ms * 1e-3!r}", *(extra or [])]
     g = sealehl.load_case("test_rig", overrides).geometry
     limit = 0.5 * min(g.contact_half_width, 0.5 * g.diameter)  # the band's allowed depth
     layers = g.contact_layers
@@ -165,7 +169,7 @@ def single(mesh_um: float, dt_ms: float, save: str | None = None) -> dict:
     if save:
         ds.to_netcdf(save)
     return {"mesh_um": mesh_um, "dt_ms": dt_ms, "layers": layers, "growth": g.growth,
-            "wall_s": wall, "code": _commit(), **measure(ds)}
+            "set": list(extra or []), "wall_s": wall, "code": _commit(), **measure(ds)}
 
 
 def measure(ds) -> dict:
@@ -207,9 +211,11 @@ def measure(ds) -> dict:
     return out
 
 
-def run_isolated(mesh_um: float, dt_ms: float, save_dir: str | None = None) -> dict:
+def run_isolated(mesh_um: float, dt_ms: float, save_dir: str | None = None,
+                 extra: list[str] | None = None) -> dict:
     """:func:`single` in a fresh Python process (own jit compilation, crash contained)."""
     cmd = [sys.executable, os.path.abspath(__file__), "--single", str(mesh_um), str(dt_ms)]
+    cmd += [f"--set={item}" for item in extra or []]
     if save_dir:
         cmd += ["--save", os.path.join(save_dir, f"mesh{mesh_um:g}um_dt{dt_ms:g}ms.nc")]
     t0 = time.perf_counter()
@@ -220,7 +226,7 @@ def run_isolated(mesh_um: float, dt_ms: float, save_dir: str | None = None) -> d
             r["process_s"] = time.perf_counter() - t0
             return r
     tail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
-    return {"mesh_um": mesh_um, "dt_ms": dt_ms, "status": "crashed",
+    return {"mesh_um": mesh_um, "dt_ms": dt_ms, "status": "crashed", "set": list(extra or []),
             "failure": " | ".join(tail), "layers": -1, "wall_s": math.nan, "steps": 0,
             "iterations": 0, "t_end": math.nan}
 
@@ -313,23 +319,30 @@ def main() -> None:
     parser.add_argument("--combine", nargs="*", default=[],
                         help="JSON files of earlier invocations whose runs are reused")
     parser.add_argument("--save", help="a folder for each run's Dataset (NetCDF)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a case override for every run (repeatable), e.g. "
+                        "film.couette_gap=central")
     parser.add_argument("--single", type=float, nargs=2, metavar=("MESH_UM", "DT_MS"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args()
+    for item in args.set:
+        if "=" not in item:
+            parser.error(f"--set {item!r}: expected KEY=VALUE (a case override)")
     if args.single:
-        print(json.dumps(single(*args.single, save=args.save)))
+        print(json.dumps(single(*args.single, save=args.save, extra=args.set)))
         return
     done: dict[tuple[float, float], dict] = {}
     for name in args.combine:
         with open(name) as fh:
             for r in json.load(fh)["runs"]:
-                done[r["mesh_um"], r["dt_ms"]] = r
-    print(f"default case, 0 .. 1 s; overrides: {'; '.join(BASE_OVERRIDES)}")
+                if r.get("set", []) == args.set:  # runs of other overrides are not these
+                    done[r["mesh_um"], r["dt_ms"]] = r
+    print(f"default case, 0 .. 1 s; overrides: {'; '.join([*BASE_OVERRIDES, *args.set])}")
     wanted = [(m, args.dt[0]) for m in args.mesh]
     wanted += [(args.mesh[0] if args.mesh else 80.0, d) for d in args.dt[1:]]
     for key in wanted:
         if key not in done:
-            done[key] = run_isolated(*key, save_dir=args.save)
+            done[key] = run_isolated(*key, save_dir=args.save, extra=args.set)
             print("  ran " + _row(done[key]), flush=True)
             if args.json:  # keep what has finished if a later level is stopped
                 with open(args.json, "w") as fh:

@@ -27,6 +27,7 @@ def film_parameters(case: Case, p_ref: float) -> FilmParameters:
         p_ref=max(p_ref, abs(case.film.inlet_pressure), abs(case.film.outlet_pressure), 1.0),
         mass_conserving=case.film.cavitation == "mass-conserving",
         transient=case.film.transient,
+        couette_gap=case.film.couette_gap,
         flow_factors=flow,
         roughness=roughness,
     )

@@ -50,6 +50,12 @@ class Film(Section):
         "none", description="the average Reynolds equation's flow factors (a model of "
         "sealehl.film.flow_factors, scaled with the rod's rms roughness): 'patir-cheng', "
         "'persson' (effective medium on Persson's contact area); none: a smooth film")
+    couette_gap: Literal["muscl", "central"] = Field(
+        "central", description="the gap that carries the Couette flux at a face: 'central', "
+        "the face mean (blind to a node-to-node zigzag of the gap: on the default case's 80 um "
+        "mesh it makes friction 10x the converged value); 'muscl', a limited second-order "
+        "upwind-biased reconstruction that sees it (issue 14: verified on the film cases, not "
+        "yet the default)")
     surface_pattern: float = Field(
         1.0, description="Peklenik's surface-pattern parameter gamma of the rod (correlation "
         "length along x over across; 1: isotropic) for flow_factors = 'patir-cheng': one of "

@@ -18,14 +18,17 @@ is integrated over a control volume around each node that moves with the node (v
     \\quad L_i = \\tfrac12 (x_{i+1} - x_{i-1}),
 
     F_{i+1/2} = \\bar h\\,(V^+ \\theta_i - V^- \\theta_{i+1})\\big|_{Poiseuille}
-              + \\bar h\\,(c^+ \\theta_i - c^- \\theta_{i+1})\\big|_{Couette},
+              + h_c\\,(c^+ \\theta_i - c^- \\theta_{i+1})\\big|_{Couette},
     \\quad V = -\\frac{\\bar h^2}{12\\eta}\\frac{p_{i+1} - p_i}{x_{i+1} - x_i},
     \\quad c = \\bar u_e - \\bar w,
 
-with face means :math:`\\bar h = (h_i + h_{i+1})/2` and the positive and negative parts
-:math:`v^\\pm \\ge 0`, :math:`v^+ - v^- = v` (:func:`positive_split`): each part of the flux
-carries the fluid fraction of the node it leaves. In full film (θ = 1) the fluxes are the
-central full-film ones (second order); every node's outflow is proportional to its own θ, so
+with face means :math:`\\bar h = (h_i + h_{i+1})/2`, the Couette flux's upwind-biased face gap
+h_c (:func:`couette_face_gap`: a limited second-order reconstruction from the upwind side that,
+unlike :math:`\\bar h`, sees a node-to-node zigzag of the gap; ``couette_gap = "central"``: h̄) and
+the positive and negative parts :math:`v^\\pm \\ge 0`, :math:`v^+ - v^- = v`
+(:func:`positive_split`): each part of the flux carries the fluid fraction of the node it
+leaves. In full film (θ = 1) the fluxes are second order; every node's outflow is
+proportional to its own θ, so
 the mass rows are an M-matrix in θ and **θ ≥ 0 at every node of a converged step** for any
 pressures, gaps and node motions (the positivity argument of ``docs/theory/film.md``); the
 complementarity is closed by a Fischer–Burmeister function
@@ -48,6 +51,12 @@ from .flow_factors import FlowFactorModel
 
 #: Cavitation models.
 CAVITATION_MODELS = ("mass-conserving", "clamp")
+#: Face gaps of the Couette flux (:func:`couette_face_gaps`).
+COUETTE_GAPS = ("muscl", "central")
+#: Smoothing of the limiter (:func:`smooth_van_albada`), in relative gap change per node:
+#: where both differences are well below it the reconstruction is Fromm's (unlimited), above
+#: it van Albada's (switched off at an extremum); second order in both.
+LIMITER_EPS = 0.01
 
 
 class FilmParameters(NamedTuple):
@@ -69,6 +78,14 @@ class FilmParameters(NamedTuple):
     # film) and the combined rms roughness they are scaled with [m]
     flow_factors: FlowFactorModel | None = None
     roughness: float = 0.0
+    # the gap that carries the Couette flux at a face (COUETTE_GAPS): "muscl", the upwind-biased
+    # second-order reconstruction of couette_face_gaps (sees the node-to-node zigzag of the
+    # gap), or "central", the face mean (blind to it: docs/theory/film.md)
+    couette_gap: str = "central"
+    # below this |Couette velocity| [m/s] the face's Couette gap blends smoothly from the
+    # upwind side's reconstruction to the mean of both sides' (couette_face_gap): the flux
+    # stays smooth in c where c changes sign (both sides are second order, so is the blend)
+    couette_gap_velocity: float = 1e-3
 
 
 class FilmKinematics(NamedTuple):
@@ -121,6 +138,71 @@ def positive_split(v, d):
     return 0.5 * (r + v), 0.5 * (r - v)
 
 
+def smooth_van_albada(a, b, eps: float = LIMITER_EPS):
+    """Limited slope from the backward and forward differences a, b (van Albada, van Leer &
+    Roberts, Astron. Astrophys. 108 (1982) 76, in its smooth form):
+
+    .. math:: L = \\frac{a + b}{2}\\,\\frac{2ab + \\epsilon^2}{a^2 + b^2 + \\epsilon^2}.
+
+    L = a for a = b (linear data is not limited, whatever ε), L = 0 for a = −b (a node-to-node
+    zigzag), L → (a + b)/2 (Fromm's slope) for |a|, |b| << ε, L ≈ 0 where a and b have
+    opposite signs and one is small against the other (an extremum), |L| ≤ max(|a|, |b|);
+    smooth everywhere (ε > 0)."""
+    return 0.5 * (a + b) * (2.0 * a * b + eps * eps) / (a * a + b * b + eps * eps)
+
+
+def couette_face_gaps(h, scheme: str = "muscl"):
+    """(h_L, h_R), shape (n-1,): the gap that carries the Couette flux through each face when
+    the flow leaves the left node (h_L) or the right node (h_R) [m].
+
+    ``"central"``: both the face mean (h_i + h_{i+1})/2. ``"muscl"``: the limited linear
+    reconstruction from the upwind node (``docs/theory/film.md``, "The gap of the Couette
+    flux"),
+
+    .. math:: h_L = h_i \\big(1 + \\tfrac12 L(T(1 - h_{i-1}/h_i),\\; T(h_{i+1}/h_i - 1))\\big),
+              \\quad T = \\tanh,
+
+    and mirrored for h_R (:func:`smooth_van_albada` on the differences relative to the
+    upwind node's gap, compressed by tanh so that |L| ≤ 1: h_i/2 ≤ h_L ≤ 3h_i/2, positive;
+    tanh x = x + O(x³) keeps second order): second order where the gap is smooth,
+    first-order upwind (h_L = h_i) on a node-to-node zigzag, which the face mean cannot see,
+    smooth in h, insensitive to a neighbour's gap much smaller or larger than h_i. The two
+    edge faces have no second upwind node on their outer side: there the face mean stands in
+    (h_L of the first face, h_R of the last).
+    """
+    h_f = 0.5 * (h[1:] + h[:-1])
+    if scheme == "central" or h.shape[0] < 3:
+        return h_f, h_f
+    mid = h[1:-1]
+    # relative differences at the nodes 1 .. n-2, compressed to (-1, 1)
+    back, fore = jnp.tanh((mid - h[:-2]) / mid), jnp.tanh((h[2:] - mid) / mid)
+    half = 0.5 * mid * smooth_van_albada(back, fore)
+    h_left = jnp.concatenate([h_f[:1], mid + half])
+    h_right = jnp.concatenate([mid - half, h_f[-1:]])
+    return h_left, h_right
+
+
+def couette_face_gap(h, c, params: FilmParameters):
+    """The gap that carries the Couette flux through each face [m], shape (n-1,): for
+    ``"muscl"`` the upwind side's reconstruction (:func:`couette_face_gaps`), blended smoothly
+    in the Couette velocity c [m/s] of the face,
+
+    .. math:: h_c = \\tfrac12 (h_L + h_R) + \\tfrac12 s (h_L - h_R),
+              \\quad s = c / \\sqrt{c^2 + d^2},
+
+    d = ``params.couette_gap_velocity``: h_L for c >> d, h_R for c << -d (d = 0: the exact
+    switch, the face mean at c = 0). A convex combination
+    of two positive second-order face values (positive, second order for any c), and smooth
+    in c where c changes sign (an exact switch would put a kink of size h_L - h_R into the
+    full-film flux there). ``"central"``: the face mean."""
+    h_l, h_r = couette_face_gaps(h, params.couette_gap)
+    if params.couette_gap == "central":
+        return h_l
+    d = params.couette_gap_velocity
+    s = jnp.sign(c) if d == 0.0 else c / jnp.sqrt(c * c + d * d)
+    return 0.5 * (h_l + h_r) + 0.5 * s * (h_l - h_r)
+
+
 def face_fluxes(p, theta, kin: FilmKinematics, params: FilmParameters):
     """Volume flux per unit width through each face, relative to the moving face [m²/s].
 
@@ -129,10 +211,12 @@ def face_fluxes(p, theta, kin: FilmKinematics, params: FilmParameters):
 
     Each part is the full-film flux of its velocity (V = flux/h̄ of a filled gap) carried by
     the fluid fraction of the node it leaves: ``h̄ (V+ θ_i - V- θ_{i+1})`` with V± the positive
-    and negative parts (:func:`positive_split`). Every node's outflow is then proportional to
-    its own θ, which makes the fluid fractions of a step nonnegative (an M-matrix in θ,
-    ``docs/theory/film.md``); in full film (θ = 1 on both sides) the fluxes are the central
-    full-film fluxes up to rounding. Both splits are exact by default (``upwind_velocity`` =
+    and negative parts (:func:`positive_split`); the Couette part's gap is the upwind side's
+    reconstruction h_c (:func:`couette_face_gap`, by ``params.couette_gap``),
+    ``h_c (c+ θ_i - c- θ_{i+1})``. Every node's outflow is then proportional to its own θ, which
+    makes the fluid fractions of a step nonnegative (an M-matrix in θ,
+    ``docs/theory/film.md``); in full film (θ = 1 on both sides) the fluxes are second order.
+    Both splits are exact by default (``upwind_velocity`` =
     0): the flux is continuous and its derivative jumps by h̄ (θ_i − θ_{i+1}) times the
     velocity's derivative where a velocity changes sign, which is zero in full film and, for
     the Poiseuille part, at any solution (all interior nodes share one complementarity curve
@@ -144,16 +228,22 @@ def face_fluxes(p, theta, kin: FilmKinematics, params: FilmParameters):
     poiseuille = -(h_f**3) / (12.0 * params.eta) * jnp.diff(p) / dx
     u_seal_f = 0.5 * (kin.u_seal[1:] + kin.u_seal[:-1])
     c = 0.5 * (kin.u_rod + u_seal_f) - 0.5 * (kin.w[1:] + kin.w[:-1])
-    couette = h_f * c
+    h_c = couette_face_gap(kin.h, c, params)
+    couette = h_c * c
     if params.flow_factors is not None:
         # the full-film (theta = 1) fluxes of the average Reynolds equation; its parts are
-        # linear in the fluid fraction, which the splits below then carry
-        poiseuille, couette = params.flow_factors.fluxes(
-            poiseuille, couette, h_f, 1.0, kin.u_rod - u_seal_f, params.roughness)
+        # linear in the fluid fraction, which the splits below then carry. The shear flow
+        # factor's term is a Couette-like flux of the gap: it takes the Couette part's gap.
+        ff, sliding, sigma = params.flow_factors, kin.u_rod - u_seal_f, params.roughness
+        poiseuille, couette_f = ff.fluxes(poiseuille, couette, h_f, 1.0, sliding, sigma)
+        if params.couette_gap == "central":
+            couette = couette_f
+        else:
+            _, couette = ff.fluxes(0.0, couette, h_c, 1.0, sliding, sigma)
     theta_i, theta_j = theta[:-1], theta[1:]
-    c_pos, c_neg = positive_split(couette / h_f, params.upwind_velocity)
+    c_pos, c_neg = positive_split(couette / h_c, params.upwind_velocity)
     v_pos, v_neg = positive_split(poiseuille / h_f, 0.0)
-    couette = h_f * (c_pos * theta_i - c_neg * theta_j)
+    couette = h_c * (c_pos * theta_i - c_neg * theta_j)
     poiseuille = h_f * (v_pos * theta_i - v_neg * theta_j)
     return poiseuille + couette, poiseuille, couette
 

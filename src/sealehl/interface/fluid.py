@@ -32,8 +32,10 @@ from .geometry import gap, nodal_areas
 
 #: Per-node local variables (x, y, p, theta).
 NODE_VARS = 4
-#: Band of the per-node part of the local Jacobian in local-variable index (neighbour nodes).
-BAND = 2 * NODE_VARS - 1
+#: Band of the per-node part of the local Jacobian in local-variable index: two nodes each
+#: side (the film's upwind-biased Couette gap of a face reads the gaps of the nodes i-1 .. i+2,
+#: sealehl.film.reynolds.couette_face_gaps).
+BAND = 3 * NODE_VARS - 1
 
 RELATIVE_VELOCITY_MODES = ("contact-mean", "local", "rod")
 
