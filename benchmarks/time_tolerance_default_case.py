@@ -23,6 +23,7 @@ import sys
 import time
 
 import numpy as np
+from convergence_default_case import _breakaway
 
 
 def one(tol: str, stationary: bool) -> dict:
@@ -50,10 +51,8 @@ def one(tol: str, stationary: bool) -> dict:
         last = info
     wall = time.perf_counter() - t0
     t, F, vr, vrod, hmin, nf, ns = np.array(rows).T
-    g = vr - 0.5 * vrod
-    i = int(np.nonzero((t > 5e-3) & (g > 0.0))[0][0])
-    tb = t[i - 1] + (t[i] - t[i - 1]) * (-g[i - 1]) / (g[i] - g[i - 1])
-    Fb = float(np.interp(tb, t[i - 1:i + 1], F[i - 1:i + 1]))
+    _, tb, _ = _breakaway(t, vr, vrod, F)  # (the interpolated crossing)
+    Fb = float(np.interp(tb, t, F))
     early = t <= 0.5
     k = int(np.argmax(np.where(early, F, -np.inf)))
     j = int(np.argmin(np.abs(t - 1.0)))
