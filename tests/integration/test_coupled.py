@@ -226,13 +226,13 @@ def ground_steel_run():
     case = sealehl.load_case("test_rig", [
         'rod={roughness="ground-steel"}', 'geometry.contact_element_size="0.25 mm"',
         'geometry.element_size="1 mm"', "geometry.contact_layers=2", "output.frames=0",
-        "output.snapshots=[]", "output.compare_stationary=false",
+        'output.snapshots=["0.2 s", "0.4 s"]', "output.compare_stationary=false",
         "motion.points=[[0, 0], [0.4, 0.012]]", "solver.tolerance=1e-6",
         # the regime that stalled: no rest, relaxed modulus, smooth-film conductance (the
         # default case runs ground steel with rest, sliding modulus and flow factors)
         "load.rest_time=0", 'contact.modulus_source="relaxed"', 'film.flow_factors="none"',
     ])
-    return sealehl.simulate(case)
+    return case, sealehl.simulate(case)
 
 
 def test_ground_steel_rod_film_sees_persson_mean_separation(ground_steel_run):
@@ -242,10 +242,20 @@ def test_ground_steel_rod_film_sees_persson_mean_separation(ground_steel_run):
     # balance every step (Newton tolerance 1e-6 of the load; the film's mass rows)
     from sealehl.validation.film import mass_balance_errors
 
-    ds = ground_steel_run
+    case, ds = ground_steel_run
     assert ds.attrs["status"] == "completed", ds.attrs.get("failure")
-    h_min = ds["min_film_thickness"].values
-    assert np.all(h_min > 0.0) and h_min[1:].min() < 1e-9
+    assert np.all(ds["min_film_thickness"].values > 0.0)
+    # at the snapshots every node in asperity contact has the film gap whose Persson pressure
+    # is its solid pressure (1e-4: the mean separation is the inverse of the table's Hermite
+    # interpolant, consistent with it to ~1e-5), and the hardest-pressed node is in the capped
+    # law's range (film gap below h*, where the FE gap would go to zero or below)
+    separation = sealehl.build_model(case).setup.film_gap
+    for k in range(ds.sizes["snapshot"]):
+        h, p = ds["film_thickness"].values[k], ds["solid_pressure"].values[k]
+        on = p > 0.0
+        assert on.sum() >= 3
+        np.testing.assert_allclose(np.asarray(separation.pressure_of(h[on])), p[on], rtol=1e-4)
+        assert 0.0 < h[np.argmax(p)] < separation.wall.h_star
     total = (ds["normal_force_solid"].values + ds["normal_force_fluid"].values
              - ds["inertia_force_normal"].values)  # solid + fluid - inertia = the holder load
     np.testing.assert_allclose(total[1:], 31.1, rtol=1e-5)

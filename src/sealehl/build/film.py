@@ -28,6 +28,7 @@ def film_parameters(case: Case, p_ref: float) -> FilmParameters:
         mass_conserving=case.film.cavitation == "mass-conserving",
         transient=case.film.transient,
         couette_gap=case.film.couette_gap,
+        conductance=case.film.conductance,
         flow_factors=flow,
         roughness=roughness,
     )

@@ -51,11 +51,15 @@ class Film(Section):
         "sealehl.film.flow_factors, scaled with the rod's rms roughness): 'patir-cheng', "
         "'persson' (effective medium on Persson's contact area); none: a smooth film")
     couette_gap: Literal["muscl", "central"] = Field(
-        "central", description="the gap that carries the Couette flux at a face: 'central', "
-        "the face mean (blind to a node-to-node zigzag of the gap: on the default case's 80 um "
-        "mesh it makes friction 10x the converged value); 'muscl', a limited second-order "
-        "upwind-biased reconstruction that sees it (issue 14: verified on the film cases, not "
-        "yet the default)")
+        "muscl", description="the gap that carries the Couette flux at a face: 'muscl', a "
+        "limited second-order upwind-biased reconstruction that sees a node-to-node zigzag of "
+        "the gap; 'central', the face mean (the scheme before issue 14, blind to the zigzag: "
+        "on an 80 um contact mesh of the test rig it made friction 10x the converged value)")
+    conductance: Literal["series", "face-mean"] = Field(
+        "series", description="the Poiseuille conductance of a face: 'series', h^3 exact on "
+        "the linear gap between the nodes with the two nodes' flow factors in series (a sealed "
+        "node blocks the flow past it); 'face-mean', the conductance of the face-mean gap (the scheme before issue 14: "
+        "oil leaks past a sealed node whose neighbour is open, by an amount set by the mesh)")
     surface_pattern: float = Field(
         1.0, description="Peklenik's surface-pattern parameter gamma of the rod (correlation "
         "length along x over across; 1: isotropic) for flow_factors = 'patir-cheng': one of "

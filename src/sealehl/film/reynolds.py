@@ -19,11 +19,14 @@ is integrated over a control volume around each node that moves with the node (v
 
     F_{i+1/2} = \\bar h\\,(V^+ \\theta_i - V^- \\theta_{i+1})\\big|_{Poiseuille}
               + h_c\\,(c^+ \\theta_i - c^- \\theta_{i+1})\\big|_{Couette},
-    \\quad V = -\\frac{\\bar h^2}{12\\eta}\\frac{p_{i+1} - p_i}{x_{i+1} - x_i},
+    \\quad V = -\\frac{k_{i+1/2}}{12\\eta\\,\\bar h}\\frac{p_{i+1} - p_i}{x_{i+1} - x_i},
     \\quad c = \\bar u_e - \\bar w,
 
-with face means :math:`\\bar h = (h_i + h_{i+1})/2`, the Couette flux's upwind-biased face gap
-h_c (:func:`couette_face_gap`: a limited second-order reconstruction from the upwind side that,
+with the face's Poiseuille conductance :math:`k_{i+1/2}` (:func:`face_conductance`: h³ exact on
+the linear gap between the nodes and the flow factors :math:`\\phi_p(h_i/\\sigma)` of the two
+half-cells in series, so that a sealed node blocks its faces; ``conductance = "face-mean"``:
+:math:`\\bar h^3 \\phi_p(\\bar h/\\sigma)`), face means :math:`\\bar h = (h_i + h_{i+1})/2`,
+the Couette flux's upwind-biased face gap h_c (:func:`couette_face_gap`: a limited second-order reconstruction from the upwind side that,
 unlike :math:`\\bar h`, sees a node-to-node zigzag of the gap; ``couette_gap = "central"``: h̄) and
 the positive and negative parts :math:`v^\\pm \\ge 0`, :math:`v^+ - v^- = v`
 (:func:`positive_split`): each part of the flux carries the fluid fraction of the node it
@@ -53,6 +56,8 @@ from .flow_factors import FlowFactorModel
 CAVITATION_MODELS = ("mass-conserving", "clamp")
 #: Face gaps of the Couette flux (:func:`couette_face_gaps`).
 COUETTE_GAPS = ("muscl", "central")
+#: Poiseuille conductances of a face (:func:`face_conductance`).
+CONDUCTANCES = ("series", "face-mean")
 #: Smoothing of the limiter (:func:`smooth_van_albada`), in relative gap change per node:
 #: where both differences are well below it the reconstruction is Fromm's (unlimited), above
 #: it van Albada's (switched off at an extremum); second order in both.
@@ -81,11 +86,16 @@ class FilmParameters(NamedTuple):
     # the gap that carries the Couette flux at a face (COUETTE_GAPS): "muscl", the upwind-biased
     # second-order reconstruction of couette_face_gaps (sees the node-to-node zigzag of the
     # gap), or "central", the face mean (blind to it: docs/theory/film.md)
-    couette_gap: str = "central"
+    couette_gap: str = "muscl"
     # below this |Couette velocity| [m/s] the face's Couette gap blends smoothly from the
     # upwind side's reconstruction to the mean of both sides' (couette_face_gap): the flux
     # stays smooth in c where c changes sign (both sides are second order, so is the blend)
     couette_gap_velocity: float = 1e-3
+    # the Poiseuille conductance of a face (CONDUCTANCES, face_conductance): "series", h^3
+    # exact on the linear gap and the nodes' flow factors in series (a sealed node blocks the
+    # flow), or "face-mean", the conductance of the face-mean gap (leaks past a sealed node
+    # whose neighbour is open: docs/theory/film.md)
+    conductance: str = "series"
 
 
 class FilmKinematics(NamedTuple):
@@ -203,6 +213,36 @@ def couette_face_gap(h, c, params: FilmParameters):
     return 0.5 * (h_l + h_r) + 0.5 * s * (h_l - h_r)
 
 
+def face_conductance(h, params: FilmParameters):
+    """The Poiseuille conductance k of each face [m³] (flux = −k/(12η) ∂p/∂x), with the
+    average Reynolds equation's pressure flow factor φ_p where ``params.flow_factors`` is set.
+
+    ``"series"``: the face's resistance ∫ dx / (h³ φ_p) with the smooth film's part exact on
+    the linear gap between the nodes, and the flow factor's as the nodes' halves in series,
+
+    .. math:: k = \\frac{2 h_i^2 h_j^2}{h_i + h_j}\\;\\frac{2 \\phi_i \\phi_j}{\\phi_i + \\phi_j},
+              \\quad \\phi_i = \\phi_p(h_i / \\sigma);
+
+    ``"face-mean"``: k = h̄³ φ_p(h̄/σ) at the face mean h̄. Both are second order on a smooth
+    gap (the first is exact for h³ on a linear gap). Where φ_p falls by orders of magnitude from
+    node to node (a sealed node beside an open one, on a rough rod at rest) the face mean takes
+    the open side's conductance, so oil leaks past every sealed node by an amount set by the
+    mesh; in series the sealed side limits the flow, as it does in the gap
+    (docs/theory/film.md, "The conductance of a face").
+    """
+    h = jnp.asarray(h)
+    ff = params.flow_factors
+    if params.conductance == "face-mean":
+        h_f = 0.5 * (h[1:] + h[:-1])
+        return h_f**3 * (1.0 if ff is None else ff.pressure(h_f / params.roughness))
+    h_i, h_j = h[:-1], h[1:]
+    k = 2.0 * (h_i * h_j) ** 2 / (h_i + h_j)
+    if ff is None:
+        return k
+    phi = ff.pressure(h / params.roughness)
+    return k * 2.0 * phi[:-1] * phi[1:] / (phi[:-1] + phi[1:])
+
+
 def face_fluxes(p, theta, kin: FilmKinematics, params: FilmParameters):
     """Volume flux per unit width through each face, relative to the moving face [m²/s].
 
@@ -225,21 +265,19 @@ def face_fluxes(p, theta, kin: FilmKinematics, params: FilmParameters):
     """
     dx = jnp.diff(kin.x)
     h_f = 0.5 * (kin.h[1:] + kin.h[:-1])
-    poiseuille = -(h_f**3) / (12.0 * params.eta) * jnp.diff(p) / dx
+    poiseuille = -face_conductance(kin.h, params) / (12.0 * params.eta) * jnp.diff(p) / dx
     u_seal_f = 0.5 * (kin.u_seal[1:] + kin.u_seal[:-1])
     c = 0.5 * (kin.u_rod + u_seal_f) - 0.5 * (kin.w[1:] + kin.w[:-1])
     h_c = couette_face_gap(kin.h, c, params)
     couette = h_c * c
     if params.flow_factors is not None:
-        # the full-film (theta = 1) fluxes of the average Reynolds equation; its parts are
-        # linear in the fluid fraction, which the splits below then carry. The shear flow
-        # factor's term is a Couette-like flux of the gap: it takes the Couette part's gap.
-        ff, sliding, sigma = params.flow_factors, kin.u_rod - u_seal_f, params.roughness
-        poiseuille, couette_f = ff.fluxes(poiseuille, couette, h_f, 1.0, sliding, sigma)
-        if params.couette_gap == "central":
-            couette = couette_f
-        else:
-            _, couette = ff.fluxes(0.0, couette, h_c, 1.0, sliding, sigma)
+        # the full-film (theta = 1) Couette flux of the average Reynolds equation (its
+        # pressure factor is in the conductance); its parts are linear in the fluid fraction,
+        # which the splits below then carry. The shear flow factor's term is a Couette-like
+        # flux of the gap: it takes the Couette part's gap.
+        sliding = kin.u_rod - u_seal_f
+        _, couette = params.flow_factors.fluxes(0.0, couette, h_c, 1.0, sliding,
+                                                params.roughness)
     theta_i, theta_j = theta[:-1], theta[1:]
     c_pos, c_neg = positive_split(couette / h_c, params.upwind_velocity)
     v_pos, v_neg = positive_split(poiseuille / h_f, 0.0)

@@ -236,9 +236,9 @@ def test_case_key_reaches_the_film_parameters_and_refuses_a_typo():
     from sealehl.build.film import film_parameters
     from sealehl.errors import CaseError
 
-    assert load_case("test_rig").film.couette_gap == "central"  # the default, for now
-    case = load_case("test_rig", ["film.couette_gap=muscl", "film.flow_factors=none"])
-    assert film_parameters(case, 1e6).couette_gap == "muscl"
+    assert load_case("test_rig").film.couette_gap == "muscl"  # the default
+    case = load_case("test_rig", ["film.couette_gap=central", "film.flow_factors=none"])
+    assert film_parameters(case, 1e6).couette_gap == "central"
     with pytest.raises(CaseError, match=r"film\.couette_gap = 'upwind': not allowed; allowed: "
                        r"'muscl' or 'central'"):
         load_case("test_rig", ["film.couette_gap=upwind"])

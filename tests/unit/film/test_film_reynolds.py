@@ -127,15 +127,17 @@ def test_fluid_shear_couette_and_poiseuille():
 @pytest.mark.parametrize("upwind_velocity", [0.0, 1e-3])
 def test_full_film_fluxes_are_the_central_fluxes(upwind_velocity):
     # with theta = 1 on both sides of every face the positive split must give back the
-    # central full-film flux -h^3/(12 eta) dp/dx + h c (what makes the wedge second order),
-    # to rounding (1e-13 of the largest part), with or without a smoothed split (the
-    # face-mean Couette gap; the default upwind-biased one: tests/unit/film/test_couette_gap.py)
+    # full-film flux -k/(12 eta) dp/dx + h c (k the face's conductance,
+    # tests/unit/film/test_face_conductance.py; what makes the wedge second order), to rounding
+    # (1e-13 of the largest part), with or without a smoothed split (the face-mean Couette
+    # gap; the default upwind-biased one: tests/unit/film/test_couette_gap.py)
     kin, p, _, _ = _moving_state(seed=7)
     params = PARAMS._replace(upwind_velocity=upwind_velocity, couette_gap="central")
     F, poiseuille, couette = rey.face_fluxes(p, jnp.ones(p.shape[0]), kin, params)
     h_f = 0.5 * (kin.h[1:] + kin.h[:-1])
     c = 0.5 * (kin.u_rod + 0.5 * (kin.u_seal[1:] + kin.u_seal[:-1])) - 0.5 * (kin.w[1:] + kin.w[:-1])
-    central_p = -(h_f**3) / (12.0 * params.eta) * jnp.diff(p) / jnp.diff(kin.x)
+    k = rey.face_conductance(kin.h, params)
+    central_p = -k / (12.0 * params.eta) * jnp.diff(p) / jnp.diff(kin.x)
     scale = float(jnp.max(jnp.abs(central_p)) + jnp.max(jnp.abs(h_f * c)))
     np.testing.assert_allclose(poiseuille, central_p, rtol=0, atol=1e-13 * scale)
     np.testing.assert_allclose(couette, h_f * c, rtol=0, atol=1e-13 * scale)
