@@ -286,6 +286,13 @@ def analyse(runs: list[dict]) -> dict:
     return result
 
 
+def _default_mesh_um() -> float:
+    """The bundled case's contact element size [um], marked as the default in the tables."""
+    import sealehl
+
+    return sealehl.load_case(None).geometry.contact_element_size * 1e6
+
+
 def print_tables(runs: list[dict], analysis: dict) -> None:
     print("\nruns:")
     for r in sorted(runs, key=lambda r: (-r["mesh_um"], -r["dt_ms"])):
@@ -293,7 +300,9 @@ def print_tables(runs: list[dict], analysis: dict) -> None:
     if not analysis:
         return
     levels = next(iter(analysis.values()))["levels"]
-    print("\n| quantity | " + " | ".join(f"{m:g} um" for m in levels)
+    default = _default_mesh_um()
+    print("\n| quantity | " + " | ".join(
+        f"{m:g} um" + (" (default)" if math.isclose(m, default) else "") for m in levels)
           + " | extrapolated | p | errors vs extrapolated (target) |")
     print("|---" * (len(levels) + 4) + "|")
     for key, e in analysis.items():
