@@ -11,6 +11,8 @@ The public API (everything the CLI does is a function here):
 - :func:`validate` — run the verification cases against their references
 - :func:`contact_table_for_case`, :func:`write_contact_files` — Persson contact curves of a case
   (what ``sealehl contact`` writes); :func:`contact_curves` for a spectrum and modulus
+- :func:`sweep` — a parameter sweep of a case on a Dask cluster, one Dataset
+  (``sealehl sweep SWEEP.toml``; :mod:`sealehl.studies`)
 
 The physics lives in sub-packages (``sealehl.film``, ``sealehl.contact``, ``sealehl.materials``,
 ``sealehl.solid``, ``sealehl.geometry``); names above are imported lazily so that
@@ -36,6 +38,7 @@ _LAZY = {
     "contact_curves": "sealehl.contact",
     "contact_table_for_case": "sealehl.build.contact",
     "write_contact_files": "sealehl.cli.contact",
+    "sweep": "sealehl.studies.sweep",
 }
 
 __all__ = [
@@ -55,6 +58,7 @@ __all__ = [
     "run",
     "simulate",
     "stationary_variant",
+    "sweep",
     "validate",
     "write_contact_files",
 ]
