@@ -79,16 +79,18 @@ def _feed(h, part) -> None:
 CODE_PACKAGES = ("contact", "film", "materials")
 
 
-@functools.lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """The SHA-256 of the source files of :data:`CODE_PACKAGES` (read once a process)."""
+@functools.lru_cache(maxsize=4)
+def code_fingerprint(packages: tuple[str, ...] | None = CODE_PACKAGES) -> str:
+    """The SHA-256 of the source files of ``packages`` (sub-packages of sealehl; None: every
+    module of sealehl, what a whole simulation runs), read once a process."""
     root = Path(__file__).resolve().parent
     h = hashlib.sha256()
     try:
-        for package in CODE_PACKAGES:
-            for path in sorted((root / package).rglob("*.py")):
-                h.update(path.relative_to(root).as_posix().encode() + b"\0")
-                h.update(path.read_bytes())
+        paths = (sorted(root.rglob("*.py")) if packages is None else
+                 [path for package in packages for path in sorted((root / package).rglob("*.py"))])
+        for path in paths:
+            h.update(path.relative_to(root).as_posix().encode() + b"\0")
+            h.update(path.read_bytes())
     except OSError:
         return "source unreadable"
     return h.hexdigest()

@@ -25,6 +25,7 @@ import xarray as xr
 from .._version import __version__
 from ..case import FILE_FIELDS, Case, case_to_toml
 from ..errors import CaseError
+from ..table_cache import code_fingerprint
 
 #: The sub-folder of a study's folder that holds one NetCDF file per point.
 POINTS_FOLDER = "points"
@@ -85,8 +86,9 @@ def compute_name(compute: Callable | None) -> str:
 def point_key(case: Case, compute: Callable | None = None) -> str:
     """A stable, file-safe name of a point: the first 20 hex digits of a SHA-256 of the case
     as SI TOML (names of input files absolute), the content of each input file it names, the
-    compute function's name and the sealehl version. The same case computed by the same code
-    gets the same key in every process and every session."""
+    compute function's name, the sealehl version and its source (every module: an edit of the
+    code makes new keys, so a rerun never reuses a point the old code computed). The same case
+    computed by the same code gets the same key in every process and every session."""
     h = hashlib.sha256()
     h.update(case_to_toml(case, files_from=Path.cwd()).encode())
     for section, key in FILE_FIELDS:
@@ -98,6 +100,7 @@ def point_key(case: Case, compute: Callable | None = None) -> str:
                 h.update(b"\x00missing")
     h.update(compute_name(compute).encode())
     h.update(__version__.encode())
+    h.update(code_fingerprint(None).encode())
     return h.hexdigest()[:20]
 
 
