@@ -6,6 +6,10 @@ import pytest
 import sealehl
 from sealehl import CaseError
 
+#: the test rig's former 80 um contact mesh (the bundled case's is 20 um): these runs check the
+#: coupled model's balances and mechanisms, not the default's converged numbers
+COARSE_MESH = 'geometry.contact_element_size="80 um"'
+
 
 @pytest.fixture(scope="module")
 def stick_run():
@@ -13,7 +17,7 @@ def stick_run():
     # after the mount (no rest: the subject is the stick phase; after the default's 30 s rest
     # the last rest step, converged to the solver's 1e-6 in the residual norm, leaves the force
     # row at 1.7e-6 of the load)
-    case = sealehl.load_case("test_rig", [
+    case = sealehl.load_case("test_rig", [COARSE_MESH,
         "film.enabled=false", "dynamics.inertia=false", "load.rest_time=0",
         "motion.points=[[0, 0], [0.02, 0.0006]]", "output.snapshots=[0.02]",
         "solver.dt_initial=0.002", "solver.dt_max=0.002", "solver.tolerance=1e-6",
@@ -95,7 +99,7 @@ def test_dry_squeeze_run_writes_vtu_series(tmp_path):
 def lubricated_run():
     # film on from the mount: the oil squeezed while the seal is pressed on, then 20 ms of a
     # gently accelerating rod (quasi-static solid)
-    case = sealehl.load_case("test_rig", [
+    case = sealehl.load_case("test_rig", [COARSE_MESH,
         "dynamics.inertia=false", "motion.points=[[0, 0], [0.02, 0.0006]]",
         "output.snapshots=[0.02]", "solver.dt_initial=0.001", "solver.dt_max=0.005",
         "solver.tolerance=1e-6",
@@ -128,7 +132,7 @@ def test_smooth_rod_mount_matches_hertz_peak_pressure():
     from sealehl.build.material import material_for_case
     from sealehl.materials import small_strain_moduli
 
-    case = sealehl.load_case("test_rig", [
+    case = sealehl.load_case("test_rig", [COARSE_MESH,
         'rod={roughness="smooth"}', "film.enabled=false", "friction.model=none",
         'film.flow_factors="none"', "load.rest_time=0",
         "dynamics.inertia=false", "motion.points=[[0, 0], [0.001, 0]]",
@@ -148,7 +152,7 @@ def test_contact_area_friction_saturates_at_shear_strength_times_real_area():
     # paper Eq. 14: tau_solid = tau_contact A/A0. Dry, quasi-static rig, tau_contact = 0.5 MPa,
     # rod pulled 0.25 mm: after breakaway the solid friction is tau_contact sum_i A_i (A/A0)_i
     # over the film nodes (the smoothed cone gives 92-100 % of it while sliding)
-    case = sealehl.load_case("test_rig", [
+    case = sealehl.load_case("test_rig", [COARSE_MESH,
         "film.enabled=false", "dynamics.inertia=false", "material.prony=none",
         'contact.modulus_source="relaxed"', "load.rest_time=0",
         # the 1 um drum of the default before issue 13 (on ground steel A/A0 is larger and the

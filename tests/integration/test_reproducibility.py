@@ -7,8 +7,10 @@ import pytest
 
 import sealehl
 
-# the test rig, coarse and short: mount, stick and the start of sliding (about 10 s)
-SHORT_RIG = ["motion.points=[[0, 0], [0.06, 0.0018]]", "output.frames=3",
+# the test rig, coarse (its former 80 um contact mesh) and short: mount, stick and the start
+# of sliding
+SHORT_RIG = ['geometry.contact_element_size="80 um"',
+             "motion.points=[[0, 0], [0.06, 0.0018]]", "output.frames=3",
              "output.snapshots=[0.03]", "output.compare_stationary=false"]
 
 
