@@ -203,18 +203,25 @@ def test_pardiso_without_pypardiso_is_refused_before_the_run(tmp_path, monkeypat
     assert not (tmp_path / "out").exists()
 
 
+#: a storage-free film on the coarse rig, without rest, with the film and contact of the default
+#: before issue 13 (the subject is the stage film: the dry stationary mount with the flow
+#: factors was not examined)
+STORAGE_FREE = ['geometry.contact_element_size="0.25 mm"', 'geometry.element_size="1 mm"',
+                "geometry.contact_layers=2", "output.frames=0", "output.snapshots=[]",
+                "output.compare_stationary=false", "motion.points=[[0, 0], [0.0005, 0.000015]]",
+                "film.transient=false", 'film.relative_velocity="rod"', 'film.cavitation="clamp"',
+                "load.rest_time=0", 'contact.modulus_source="relaxed"',
+                'film.flow_factors="none"']
+
+
 def test_a_film_without_storage_term_mounts_on_the_transient_film_unless_told_not_to():
     # load.stage_film = "auto": the mount of a film.transient = false case solves the transient
     # mass-conserving film (a film without storage term carries nothing at rest), so oil
     # squeezed under the cord carries part of the load at t = 0; "motion" mounts it with its
-    # own (storage-free) film: the asperities carry the whole 31.1 N (Newton: 1e-6 of it)
-    coarse = ['geometry.contact_element_size="0.25 mm"', 'geometry.element_size="1 mm"',
-              "geometry.contact_layers=2", "output.frames=0", "output.snapshots=[]",
-              "output.compare_stationary=false", "motion.points=[[0, 0], [0.0005, 0.000015]]",
-              "film.transient=false", 'film.relative_velocity="rod"', 'film.cavitation="clamp"',
-              # the film and contact of the default before issue 13 (the subject is the stage
-              # film): the dry stationary mount with the flow factors was not examined
-              "load.rest_time=0", 'contact.modulus_source="relaxed"', 'film.flow_factors="none"']
+    # own (storage-free) film: the asperities carry the whole 31.1 N (Newton: 1e-6 of it).
+    # On the face-mean conductance: with the series one the mount keeps 30.8 N in the oil and
+    # the storage-free film fails at once (the next test)
+    coarse = [*STORAGE_FREE, 'film.conductance="face-mean"']
     squeezed = sealehl.simulate(sealehl.load_case("test_rig", coarse))
     dry = sealehl.simulate(sealehl.load_case("test_rig", [*coarse, 'load.stage_film="motion"']))
     assert squeezed.attrs["status"] == dry.attrs["status"] == "completed"
@@ -222,19 +229,31 @@ def test_a_film_without_storage_term_mounts_on_the_transient_film_unless_told_no
     assert float(dry["normal_force_solid"][0]) == pytest.approx(31.1, rel=1e-6)
 
 
+@pytest.mark.xfail(strict=True, reason="known limitation (issue 14, session 8): with the series "
+                   "conductance the coarse mount traps 30.8 N of the 31.1 N in the oil, and the "
+                   "storage-free film cannot carry it at t = 0+: Newton fails at dt_min within "
+                   "the first microsecond")
+def test_a_storage_free_film_starts_from_a_squeezed_mount_on_the_series_conductance():
+    ds = sealehl.simulate(sealehl.load_case("test_rig", STORAGE_FREE))
+    assert float(ds["normal_force_fluid"][0]) > 0.9 * 31.1  # the oil holds the load at t = 0
+    assert ds.attrs["status"] == "completed", ds.attrs.get("failure")
+
+
 @pytest.fixture(scope="module")
 def ground_steel_run():
     # the bundled ground-steel rod (rms 0.25 um): the contact seals (A/A0 > 1/2 above ~0.75
     # MPa) and the capped asperity law lets the FE gap of the hardest-pressed nodes go negative;
-    # coarse mesh, through breakaway (0.4 s of the default ramp to 12 mm/s)
+    # coarse mesh, through breakaway (0.4 s of the default ramp to 12 mm/s), after a 300 s rest
+    # that drains the squeeze film until the contact seals (without it the series conductance
+    # keeps the mount's oil under the cord: film 140-400 nm, 30 N on the oil)
     case = sealehl.load_case("test_rig", [
         'rod={roughness="ground-steel"}', 'geometry.contact_element_size="0.25 mm"',
         'geometry.element_size="1 mm"', "geometry.contact_layers=2", "output.frames=0",
         'output.snapshots=["0.2 s", "0.4 s"]', "output.compare_stationary=false",
         "motion.points=[[0, 0], [0.4, 0.012]]", "solver.tolerance=1e-6",
-        # the regime that stalled: no rest, relaxed modulus, smooth-film conductance (the
-        # default case runs ground steel with rest, sliding modulus and flow factors)
-        "load.rest_time=0", 'contact.modulus_source="relaxed"', 'film.flow_factors="none"',
+        # the regime that stalled: a sealed contact, relaxed modulus, smooth-film conductance
+        # (the default case runs ground steel with rest, sliding modulus and flow factors)
+        'load.rest_time="300 s"', 'contact.modulus_source="relaxed"', 'film.flow_factors="none"',
     ])
     return case, sealehl.simulate(case)
 
@@ -251,15 +270,19 @@ def test_ground_steel_rod_film_sees_persson_mean_separation(ground_steel_run):
     assert np.all(ds["min_film_thickness"].values > 0.0)
     # at the snapshots every node in asperity contact has the film gap whose Persson pressure
     # is its solid pressure (1e-4: the mean separation is the inverse of the table's Hermite
-    # interpolant, consistent with it to ~1e-5), and the hardest-pressed node is in the capped
-    # law's range (film gap below h*, where the FE gap would go to zero or below)
+    # interpolant, consistent with it to ~1e-5); at 0.2 s, still sealed, the hardest-pressed
+    # node is in the capped law's range (film gap below h*, where the FE gap would go to zero
+    # or below; measured 1.25 nm against h* = 32 nm), and the smallest film of the run is below
+    # the old 1 nm floor's scale (measured 1.24 nm)
     separation = sealehl.build_model(case).setup.film_gap
     for k in range(ds.sizes["snapshot"]):
         h, p = ds["film_thickness"].values[k], ds["solid_pressure"].values[k]
         on = p > 0.0
         assert on.sum() >= 3
         np.testing.assert_allclose(np.asarray(separation.pressure_of(h[on])), p[on], rtol=1e-4)
-        assert 0.0 < h[np.argmax(p)] < separation.wall.h_star
+    h, p = ds["film_thickness"].values[0], ds["solid_pressure"].values[0]
+    assert 0.0 < h[np.argmax(p)] < 0.2 * separation.wall.h_star
+    assert ds["min_film_thickness"].values[1:].min() < 2e-9
     total = (ds["normal_force_solid"].values + ds["normal_force_fluid"].values
              - ds["inertia_force_normal"].values)  # solid + fluid - inertia = the holder load
     np.testing.assert_allclose(total[1:], 31.1, rtol=1e-5)

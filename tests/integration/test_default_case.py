@@ -134,10 +134,11 @@ def test_transient_vs_stationary_as_in_the_paper(default_run):
     # paper Fig. 12-13, like for like after the default's 30 s rest (both variants start from
     # the same state): the stationary film drops part of the squeeze film at t = 0+ and lifts
     # the cord with the steady pressure of the rod speed, while the transient film keeps what is
-    # left and must build the rest, so the transient breakaway is the higher one (full run:
-    # 8.06 N at 0.12 s vs 7.54 N at 0.10 s) and it stays higher through the acceleration (7.09
-    # vs 6.09 N at 0.3 s); at 30 mm/s they agree to 3 % (4.05 vs 4.17 N). Margins: about half
-    # the measured differences.
+    # left and must build the rest, so the transient breakaway is the higher one (full run at
+    # the 20 um default: 5.37 N at 0.089 s vs 2.53 N at 0.060 s) and it stays higher through
+    # the acceleration (2.77 vs 1.04 N at 0.3 s); at 30 mm/s they agree to 3 % (0.408 vs
+    # 0.396 N). Margins: well inside the measured differences (the former 80 um default:
+    # 8.06 vs 7.54 N, 7.09 vs 6.09 N at 0.3 s).
     _, ds, st = default_run
     t, f = ds["time"].values, ds["friction_force"].values
     ts, fs = st["time"].values, st["friction_force"].values
