@@ -116,14 +116,16 @@ def test_stroke_reversal_sticks_then_slides_back():
     v_rod = ds["rod_velocity"].values
     v_rel = ds["relative_velocity"].values
     f = ds["friction_force"].values
-    # windows (rod reversing through zero at t = 0.25 s, measured on the default case): the
-    # cord still creeps forward to ~0.26 s, sticks (|v_rel| < 2 % of |v_rod|) to ~0.275 s and
-    # slides back at more than 0.9 v_rod from ~0.33 s
+    # windows (rod reversing through zero at t = 0.25 s, measured on the 20 um default case):
+    # the cord still creeps forward to ~0.255 s, sticks (|v_rel| 1.3 % and 2.1 % of |v_rod| at
+    # the samples 0.2571 and 0.2607 s) to ~0.262 s and slides back at more than 0.9 v_rod from
+    # ~0.33 s (the former 80 um default, whose film leaked at rest, held it to ~0.275 s)
     out = (t > 0.1) & (t < 0.2)
     back = (t > 0.33) & (t < 0.45)
     assert np.all(f[out] > 0) and np.all(f[back] < 0)
     assert np.all(v_rel[out] > 0.9 * v_rod[out]) and np.all(v_rel[back] < 0.9 * v_rod[back])
-    reversal = (t > 0.262) & (t < 0.275)  # rod at -2.4 .. -5 mm/s, the cord still held
+    reversal = (t > 0.256) & (t < 0.262)  # rod at -1.4 .. -2.1 mm/s, the cord held
+    assert reversal.sum() >= 2
     assert np.all(np.abs(v_rel[reversal]) < 0.05 * np.abs(v_rod[reversal]))
     k = int(np.argmax(back))
     ratio = -ds["friction_force_solid"].values[k] / (0.8 * ds["normal_force_solid"].values[k])
