@@ -92,7 +92,8 @@ def test_a_mesh_beyond_the_machine_memory_is_refused(monkeypatch):
     from sealehl.build import budget
 
     monkeypatch.setattr(budget, "physical_memory", lambda: 1e9)  # a 1 GB machine
-    budget.check_work(sealehl.load_case("test_rig"))  # 461 cells: ~0.75 GB fits
+    # the rig at 80 um: 461 cells, ~0.75 GB fits (its 20 um default, ~1.4e3 cells, does not)
+    budget.check_work(sealehl.load_case("test_rig", ['geometry.contact_element_size="80 um"']))
     case = sealehl.load_case("test_rig", ['geometry.contact_element_size="5 um"',
                                           "geometry.contact_layers=2"])
     assert estimate_work(case).memory > 0.8e9  # ~3600 cells: ~0.72 GB + 61 kB a cell

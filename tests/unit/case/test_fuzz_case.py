@@ -475,7 +475,8 @@ def test_wedge_values_name_the_field(sets, match):
     (['geometry.held_angle="180 deg"'], r"geometry: held_angle = .* must be in \(0, pi\)"),
     (['geometry.contact_element_size="2 mm"', 'geometry.element_size="2 mm"'],
      r"geometry: contact_element_size .* half-width"),
-    (["geometry.contact_layers=12"], r"geometry: contact_layers x contact_element_size"),
+    (["geometry.contact_layers=12", 'geometry.contact_element_size="80 um"'],
+     r"geometry: contact_layers x contact_element_size"),
     (["geometry.scale=inf"], r"geometry"),
 ])
 def test_rig_values_name_the_field(sets, match):
