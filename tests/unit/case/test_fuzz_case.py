@@ -45,11 +45,12 @@ KEYS = {name: sorted(walk_model(case_mod.Case, (name,)).model_fields)
         for name in SECTIONS if name != "geometry"}
 KEYS["geometry"] = sorted({k for m in case_mod.GEOMETRY_KINDS.values() for k in m.model_fields})
 
-#: A message names a case field ("geometry.width", "geometry: ...", "[rod]"), an override or
-#: the case file.
+#: A message names a case field ("geometry.width", "geometry: ...", "[rod]"), an unknown
+#: top-level key ("a: unknown key 'a' in the case"), an override or the case file.
 _SECTION = "|".join(["title", *SECTIONS])
 NAMED = re.compile(rf"\b(?:{_SECTION})(?:\.[\w.]+)?\b(?: = [^\n]*?)?:|\[(?:{_SECTION})\]|"
-                   r"--set |case file |\bcase: ")
+                   r"(?:^|\n)\s*(\S+): unknown key '\1' in the case\.|--set |case file |"
+                   r"\bcase: ")
 
 HANG_S = 30  # an example running longer than this is a hang
 

@@ -34,7 +34,10 @@ def test_interface_jacobian_matches_finite_differences(mode):
     # central differences with per-variable steps agree to ~1e-6 of the largest entry
     iface, v, inp = _setup(mode)
     r, J = iface.jacobian(v, inp)
-    np.testing.assert_allclose(r, iface.residual(v, inp), rtol=0, atol=0)
+    # the residual of the Jacobian's evaluation is the residual (to the last bits: the two
+    # compiled programs may order a floating-point sum differently, 6.8e-21 of 2.2e-5 seen)
+    np.testing.assert_allclose(r, iface.residual(v, inp), rtol=0,
+                               atol=1e-14 * np.max(np.abs(r)))
     J = J.toarray()
     steps = np.tile([1e-10, 1e-12, 1.0, 1e-7], len(v) // 4)
     steps = np.append(steps, 1e-9)
