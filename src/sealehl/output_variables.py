@@ -6,8 +6,9 @@ the results Dataset its ``units`` and ``long_name`` from :data:`VARIABLES`, and 
 name the ``timeseries.csv`` columns after the units. A new output variable touches the model
 that computes it and this table (:func:`register`, or an entry below), nothing else.
 
-The providers: ``"seal"`` (the FE seal model), ``"rigid pad"`` (:class:`~sealehl.models.slider.SliderFilm`)
-and ``"recorder"`` (the stepper's own records: step size, Newton iterations, output times).
+The providers: ``"seal"`` (the FE seal model), ``"rigid pad"`` (:class:`~sealehl.models.slider.SliderFilm`),
+``"recorder"`` (the stepper's own records: step size, Newton iterations, output times) and
+``"cycles"`` (the strokes and cycles of a stroke motion, :mod:`sealehl.cycles`).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ class OutputVariable(NamedTuple):
 _BOTH = ("seal", "rigid pad")
 _SEAL = ("seal",)
 _REC = ("recorder",)
+_CYC = ("cycles",)
 
 #: Every recorded variable by name (SI); profiles also as ``frame_<name>`` (:data:`FRAME_PREFIX`).
 VARIABLES: dict[str, OutputVariable] = {
@@ -75,6 +77,33 @@ VARIABLES: dict[str, OutputVariable] = {
     "fluid_fraction": OutputVariable(
         "1", "fraction of the gap filled with liquid (theta)", _BOTH),
     "frame_time": OutputVariable("s", "time of the animation frame", _REC),
+    # stroke motions (sealehl.cycles): over time, and per cycle and stroke
+    "leaked_volume": OutputVariable(
+        "m^3", "oil that crossed the air-side (x-max) edge since t = 0, positive out (stroke "
+        "motions)", _CYC),
+    "pressure_side_volume": OutputVariable(
+        "m^3", "oil drawn in through the pressure-side (x-min) edge since t = 0 (stroke motions)", _CYC),
+    "volume_carried_out": OutputVariable(
+        "m^3", "oil carried out through the air-side edge in the cycle's outstroke and its dwell", _CYC),
+    "volume_carried_back": OutputVariable(
+        "m^3", "oil carried back in through the air-side edge in the cycle's instroke and its "
+        "dwell", _CYC),
+    "leakage": OutputVariable(
+        "m^3", "net oil lost to the air side in the cycle: carried out - carried back", _CYC),
+    "volume_from_pressure_side": OutputVariable(
+        "m^3", "oil drawn from the pressure side in the cycle", _CYC),
+    "stored_volume_change": OutputVariable(
+        "m^3", "change of the oil held in the film zone over the cycle", _CYC),
+    "transported_film_thickness": OutputVariable(
+        "m", "oil carried through the air-side edge in the stroke per rod area swept (stroke x "
+        "film width)", _CYC),
+    "stroke_friction_mean": OutputVariable(
+        "N", "time mean of the friction force while the rod moves in the stroke (along +x)", _CYC),
+    "stroke_friction_peak": OutputVariable(
+        "N", "friction force of the largest magnitude in the stroke and its dwell (breakaway "
+        "at the reversal)", _CYC),
+    "stroke_min_film_thickness": OutputVariable(
+        "m", "smallest gap in the stroke and its dwell", _CYC),
 }
 
 #: The profile variables (over ``node``) among :data:`VARIABLES`.

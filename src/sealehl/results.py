@@ -74,11 +74,14 @@ class Recorder:
         self.snapshots: list[tuple[float, dict[str, np.ndarray]]] = []
         self.frames: list[tuple[float, dict[str, np.ndarray]]] = []
         self._next_frame = 0  # index of the first frame time not yet reached
+        #: the film's width normal to x [m] (plane width or rod circumference; None: unknown)
+        self.film_width = getattr(model, "film_width", None)
 
     def contents(self) -> dict:
         """What has been recorded (for a checkpoint; :meth:`restore` puts it back)."""
         return {"series": self.series, "times": self.times, "snapshots": self.snapshots,
-                "frames": self.frames, "next_frame": self._next_frame}
+                "frames": self.frames, "next_frame": self._next_frame,
+                "film_width": self.film_width}
 
     def restore(self, contents: dict) -> None:
         """Continue from :meth:`contents` of a recorder of the same case."""
@@ -87,6 +90,7 @@ class Recorder:
         self.snapshots = list(contents["snapshots"])
         self.frames = list(contents["frames"])
         self._next_frame = int(contents["next_frame"])
+        self.film_width = contents.get("film_width", self.film_width)
 
     def is_snapshot(self, info) -> bool:
         """Whether the step ``info`` ends at a snapshot time."""

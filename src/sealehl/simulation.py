@@ -24,6 +24,7 @@ from .checkpoint import FILE as CHECKPOINT_FILE
 from .checkpoint import FOLDER as CHECKPOINT_FOLDER
 from .checkpoint import STATIONARY as STATIONARY_FOLDER
 from .checkpoint import STEPPING, Checkpoint, Checkpointer, output_folder_of, read_checkpoint
+from .cycles import stroke_cycles
 from .errors import CaseError, OutputError, RunInterrupted, SimulationError
 from .interrupts import INTERRUPTS, interrupt_message, interrupted_error
 from .io.netcdf import check_output_folder
@@ -31,6 +32,7 @@ from .io.results_folder import write_results
 from .io.vtu import VTUSeries, stress_cell_data
 from .outdir import OutputLock, os_reason, remove_stale_temp
 from .progress import ProgressBar
+from .protocol.motion import Stroke
 from .results import Recorder, frame_times
 from .solver.stepping import StepInfo, run_steps
 from .stationary import StationaryProcess, stationary_variant
@@ -143,6 +145,9 @@ def simulate(
     ds = recorder.dataset(
         {"case": case_to_toml(case), "case_title": case.title, "assumed_defaults": ""}
     )
+    protocol = model.motion if model is not None else case.motion.protocol()
+    if isinstance(protocol, Stroke):  # the strokes and cycles recorded whole
+        ds = stroke_cycles(ds, protocol, recorder.film_width)
     if failure:
         ds.attrs["status"] = "failed"
         ds.attrs["failure"] = failure

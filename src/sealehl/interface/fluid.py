@@ -211,6 +211,10 @@ class FilmInterface:
 
         self._residual = jax.jit(res)
         self._parts = jax.jit(parts)
+        #: the film's width normal to x [m]: the plane width, or the rod's circumference
+        #: 2 pi y_rod (the film lives on the rod: its volumes and flow rates use that one)
+        self.film_width = (2.0 * np.pi * constants.y_rod if constants.axisymmetric
+                           else constants.width)
         # (rows, cols) of the Jacobian values that jacobian_values returns: the banded node
         # block (-1 where a colored product has no entry), the ubar column, the ubar row
         band_rows, band_cols = banded_entries(m, BAND, BAND)
@@ -256,11 +260,14 @@ def profiles(v, inp: InterfaceInputs, c: InterfaceConstants) -> dict[str, np.nda
     xy, _p, theta, _ubar = unpack(v)
     h, A, p_eff, tau, q_in, q_out = (np.asarray(a) for a in _profile_arrays(jnp.asarray(v),
                                                                              inp, c))
-    scale = 2.0 * np.pi * xy[[0, -1], 1] if c.axisymmetric else np.array([c.width, c.width])
+    # volumes and flow rates on the rod's circumference (or the width): the film lives on the
+    # rod, so the stored volume changes by exactly the edge flows (A = L 2 pi r is the seal's
+    # surface, which the pressure loads)
+    width = 2.0 * np.pi * c.y_rod if c.axisymmetric else c.width
     return {"x": xy[:, 0], "film_thickness": h, "fluid_pressure": p_eff,
             "fluid_shear": tau, "fluid_fraction": theta, "area": A,
-            "flow_rate_inlet": float(q_in) * scale[0], "flow_rate": float(q_out) * scale[1],
-            "stored_volume": float(np.sum(theta * h * A))}  # A = L w or L 2 pi r
+            "flow_rate_inlet": float(q_in) * width, "flow_rate": float(q_out) * width,
+            "stored_volume": float(np.sum(theta * h * rey.control_lengths(xy[:, 0]))) * width}
 
 
 @jax.jit(static_argnums=2)

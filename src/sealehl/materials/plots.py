@@ -6,16 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..plots.backend import pyplot as _pyplot
 from .drivers import MODES
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def plot_hyperelastic_fit(stretch, stress, modes, fits, path: Path) -> Path:

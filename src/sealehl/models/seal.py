@@ -128,8 +128,7 @@ class SealModel:
         if rod_offset is None:
             rod_offset = _offset_for_pressure(solid_pressure, 1e-4 * _small_strain_E(material))
         self.y_rod = y_low - rod_offset
-        rod = RigidRod(y0=self.y_rod)
-        self.contact = RigidContact(self.film_nodes, rod, solid_pressure,
+        self.contact = RigidContact(self.film_nodes, RigidRod(y0=self.y_rod), solid_pressure,
                                     friction=setup.friction, area_law=setup.area_ratio,
                                     axisymmetric=axisym, width=1.0 if width is None else width)
         mode = "force" if self.squeeze is None else "displacement"
@@ -144,6 +143,7 @@ class SealModel:
                                     separation=setup.film_gap)
         self.film_params = film
         self.interface = FilmInterface(consts, solid_pressure, self.n)
+        self.film_width = self.interface.film_width  # (the plane width or the rod circumference)
         self.mount_interface = FilmInterface(consts._replace(enabled=False), solid_pressure,
                                              self.n)
         self._mass = self.system.mass() if self.rho_inf is not None else None

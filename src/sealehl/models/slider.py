@@ -163,6 +163,7 @@ class SliderFilm:
         self.motion = motion
         self.params = params
         self.width = float(width)
+        self.film_width = self.width
         self.approach_velocity = float(approach_velocity)
         if normal_force is not None and self.approach_velocity != 0.0:
             raise ValueError("a pad is either load-controlled (normal_force) or moved at "

@@ -2,7 +2,7 @@
 
 - :mod:`sealehl.plots.results_figures` — the standard figures of a run from its Dataset
   (``friction.png``, ``profiles.png``, ``friction_cycle.png``, ``contact.gif``), re-exported
-  here;
+  here; :mod:`sealehl.plots.cycles` — ``cycles.png`` of a stroke motion;
 - :mod:`sealehl.plots.contact` — the figures of ``sealehl contact`` (rod spectrum, Persson
   curves, rubber friction).
 

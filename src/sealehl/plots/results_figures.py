@@ -20,24 +20,17 @@ import numpy as np
 import xarray as xr
 
 from ..output_variables import FRAME_PREFIX
+from .backend import STATIONARY_STYLE
+from .backend import pyplot as _pyplot
 
 #: Line colours: total friction, solid (asperity) and fluid parts, gap.
 _C_FRICTION, _C_SOLID, _C_FLUID, _C_GAP = "C0", "C1", "C2", "C4"
 #: Branch colours of the friction-velocity loop.
 _BRANCH = {1: ("C3", "acceleration"), -1: ("C0", "deceleration"), 0: ("0.5", "constant speed")}
 #: Stationary (comparison) run: dashed.
-_STAT = "--"
+_STAT = STATIONARY_STYLE
 #: Panel columns of the profile figure; more snapshots go on further pairs of rows.
 _MAX_COLUMNS = 4
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _n_steps(ds: xr.Dataset | None) -> int:
@@ -363,11 +356,14 @@ FIGURES = (
 
 def standard_plots(ds: xr.Dataset, folder: str | Path,
                    stationary: xr.Dataset | None = None) -> list[Path]:
-    """Every standard figure (:data:`FIGURES`) the Dataset has data for, into ``folder``."""
+    """Every standard figure (:data:`FIGURES`, and ``cycles.png`` of a stroke motion) the
+    Dataset has data for, into ``folder``."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     written = []
-    for name, draw in FIGURES:
+    from .cycles import plot_cycles  # (it draws with this module's backend and styles)
+
+    for name, draw in (*FIGURES, ("cycles.png", plot_cycles)):
         out = draw(ds, folder / name, stationary=stationary)
         if out is not None:
             written.append(out)

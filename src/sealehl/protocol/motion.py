@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from itertools import pairwise
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -186,6 +186,17 @@ class Sine:
         return max(abs(self.mean_velocity + self.amplitude * s) for s in sines)
 
 
+class StrokePhase(NamedTuple):
+    """One stroke of a :class:`Stroke` motion: cycle index, direction of the rod (+1: toward
+    +x), start, end of the motion, end of the dwell after it [s]."""
+
+    cycle: int
+    direction: int
+    start: float
+    stop: float
+    end: float
+
+
 @dataclass(frozen=True)
 class Stroke:
     """Stroke cycles with reversal: out over ``stroke``, dwell, back, dwell; ``cycles`` times.
@@ -276,6 +287,20 @@ class Stroke:
     def cycle_time(self) -> float:
         """Duration of one out-and-back cycle, dwells included [s]."""
         return self.path.end_time / int(self.cycles)
+
+    def phases(self) -> tuple[StrokePhase, ...]:
+        """The strokes in time order, each with the dwell that follows it (two per cycle)."""
+        back = self.speed if self.return_speed is None else self.return_speed
+        out = []
+        t = 0.0
+        for k in range(int(self.cycles)):
+            for sign, v in ((self.direction, self.speed), (-self.direction, back)):
+                _, t_a, t_c = self._stroke_times(v, "speed")
+                stop = t + 2.0 * t_a + t_c  # (the path's points, summed in the same order)
+                end = stop + self.dwell_time if self.dwell_time > 0.0 else stop
+                out.append(StrokePhase(k, sign, t, stop, end))
+                t = end
+        return tuple(out)
 
     @property
     def end_time(self) -> float:
