@@ -58,6 +58,9 @@ VARIABLES: dict[str, OutputVariable] = {
     "flow_rate_inlet": OutputVariable(
         "m^3/s", "lubricant flow through the inlet (x-min) edge, along +x", _BOTH),
     "stored_volume": OutputVariable("m^3", "lubricant volume held in the film zone", _BOTH),
+    "air_side_oil": OutputVariable(
+        "m^3", "oil outside the air-side (x-max) edge: the layer on the rod and the meniscus "
+        "(film.outlet_supply = 'rod')", _SEAL),
     "min_fluid_fraction": OutputVariable(
         "1", "smallest fluid fraction theta over the film nodes (0 <= theta <= 1)", _SEAL),
     "max_fluid_fraction": OutputVariable(

@@ -55,3 +55,31 @@ def test_two_cycles_from_the_cli(tmp_path, plane):
     header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
     assert "leaked_volume_m3" in header and "pressure_side_volume_m3" in header
     assert (out / "cycles.png").is_file()
+
+
+def test_a_starved_air_side_brings_back_only_what_went_out():
+    # film.outlet_supply = "rod", mounted dry (no meniscus of squeezed-out oil at t = 0): the
+    # oil outside changes by exactly what crossed the air-side edge (to round-off: measured
+    # 8e-25 m^3 against 6e-10 m^3 carried), it never goes negative, and an instroke brings
+    # back at most the oil that was outside when it started. With the air side flooded the
+    # same case draws oil in from the air side even on the second outstroke (its carried-out
+    # volume -2.8e-10 m^3, against +6.3e-10 m^3 starved): a flooded edge feeds the cavitated
+    # trailing film.
+    import sealehl
+
+    ds = sealehl.simulate(None, overrides=[*CASE, 'film.outlet_supply="rod"',
+                                           "load.mount_film=false"])
+    assert ds.attrs["status"] == "completed", ds.attrs.get("failure")
+    outside = ds["air_side_oil"].values
+    carried = float(np.max(np.abs(ds["volume_carried_out"])))
+    np.testing.assert_allclose(outside - outside[0], ds["leaked_volume"].values, rtol=0,
+                               atol=1e-12 * carried)
+    assert outside.min() >= -1e-9 * carried
+    t = ds["time"].values
+    motion = sealehl.load_case(None, CASE).motion.protocol()
+    for p in motion.phases():
+        if p.direction < 0:
+            before = outside[int(np.argmin(np.abs(t - p.start)))]
+            assert float(ds["volume_carried_back"][p.cycle]) <= before * (1 + 1e-9)
+    assert float(ds["volume_carried_out"][1]) > 0.0
+    assert float(ds["min_fluid_fraction"].min()) > -1e-12

@@ -39,6 +39,25 @@ def check_solver_options(case: Case) -> None:
                         "remove the key")
 
 
+def check_film_options(case: Case) -> None:
+    """A starved air side (``film.outlet_supply = "rod"``) needs the seal model's
+    mass-conserving transient film (its fluid fraction at the edge is the supply) and no
+    stationary comparison (that film has no fluid fraction to starve)."""
+    if case.film.outlet_supply != "rod":
+        return
+    need = {"geometry.kind": (case.geometry.kind != "slider", "a meshed seal, not 'slider'"),
+            "film.cavitation": (case.film.cavitation == "mass-conserving", "'mass-conserving'"),
+            "film.transient": (case.film.transient, "true"),
+            "output.compare_stationary": (not case.output.compare_stationary, "false")}
+    for key, (ok, allowed) in need.items():
+        if not ok:
+            section, name = key.split(".")
+            value = getattr(getattr(case, section), name)
+            value = str(value).lower() if isinstance(value, bool) else repr(value)
+            raise CaseError(f"{key} = {value}: film.outlet_supply = 'rod' (the air side "
+                            f"starved to the oil the rod carried out) needs {key} = {allowed}")
+
+
 def step_control(case: Case):
     """The motion's step rules (:class:`~sealehl.solver.stepping.StepControl`) of a case's
     ``[solver]``: step limits, the step budget and the error tolerance."""
@@ -56,6 +75,7 @@ def check_inputs(case: Case) -> None:
     and starts the stationary run, then builds the model while that run starts)."""
     check_work(case, motion_for_case(case.motion).end_time)  # (reads the motion table)
     check_solver_options(case)
+    check_film_options(case)
     if case.geometry.kind == "slider" and case.geometry.profile == "table":
         from .slider import gap_table_for_case
 
@@ -76,6 +96,7 @@ def build_model(case: Case):
     motion = motion_for_case(case.motion)
     check_work(case, motion.end_time)
     check_solver_options(case)
+    check_film_options(case)
     if case.geometry.kind == "slider":
         from .slider import build_slider  # (JAX: lazy)
 

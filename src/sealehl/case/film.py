@@ -60,6 +60,11 @@ class Film(Section):
         "the linear gap between the nodes with the two nodes' flow factors in series (a sealed "
         "node blocks the flow past it); 'face-mean', the conductance of the face-mean gap (the scheme before issue 14: "
         "oil leaks past a sealed node whose neighbour is open, by an amount set by the mesh)")
+    outlet_supply: Literal["flooded", "rod"] = Field(
+        "flooded", description="the oil at the x-max edge: 'flooded', always there to be drawn "
+        "in (an oil bath, the test rig); 'rod', the air side of a rod seal: oil that leaves "
+        "there stays on the rod (or in a meniscus at the edge) and is all that an instroke can "
+        "bring back (docs/output.md, 'Strokes and cycles')")
     surface_pattern: float = Field(
         1.0, description="Peklenik's surface-pattern parameter gamma of the rod (correlation "
         "length along x over across; 1: isotropic) for flow_factors = 'patir-cheng': one of "

@@ -298,12 +298,15 @@ def effective_pressure(p, params: FilmParameters):
     return jnp.maximum(p, params.p_cav)
 
 
-def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, dt: float):
+def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, dt: float,
+             theta_outlet=1.0):
     """Film residual (2n,): mass balances then complementarity rows, interleaved per node.
 
     Row 2i is the mass balance of node i (scaled to [m/s]: divided by the control length),
     row 2i+1 its complementarity (mass-conserving) or θ_i - 1 = 0 (clamp). Edge nodes get
-    (p - p_edge)/p_ref and θ - 1.
+    (p - p_edge)/p_ref and θ - θ_edge: θ_edge = 1 (flooded) at the x-min edge, ``theta_outlet``
+    at the x-max edge (1: flooded; less: the oil a starved air side supplies,
+    :mod:`sealehl.models.air_side`).
     """
     F, _, _ = face_fluxes(p, theta, kin, params)
     div = jnp.concatenate([F[:1], F[1:] - F[:-1], -F[-1:]])  # outflow - inflow per node
@@ -318,7 +321,8 @@ def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, d
                                   params.smoothing)
     else:
         comp = theta - 1.0
-    comp_rows = jnp.where(is_edge, theta - 1.0, comp)
+    theta_edge = jnp.where(interior == 0, 1.0, theta_outlet)
+    comp_rows = jnp.where(is_edge, theta - theta_edge, comp)
     return jnp.stack([mass_rows, comp_rows], axis=1).reshape(-1)
 
 

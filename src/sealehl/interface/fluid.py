@@ -67,6 +67,9 @@ class InterfaceInputs(NamedTuple):
     # the film gap at the start of the step (n,), kept where it depends on more than the
     # node positions (a sliding-speed-dependent mean separation); None: from x_old
     h_old: jnp.ndarray | None = None
+    # the fluid fraction of the x-max edge node: 1 flooded, less where a starved air side
+    # supplies only the oil outside (sealehl.models.air_side)
+    theta_outlet: float = 1.0
 
 
 def split(v: jnp.ndarray):
@@ -167,7 +170,8 @@ def local_residual(v: jnp.ndarray, inp: InterfaceInputs, c: InterfaceConstants,
     kin = kinematics(xy, ubar, inp, c)
     A = nodal_areas(xy, c.axisymmetric, c.width)
     if c.enabled:
-        film = rey.residual(p, theta, inp.theta_old, kin, c.film, inp.dt).reshape(n, 2)
+        film = rey.residual(p, theta, inp.theta_old, kin, c.film, inp.dt,
+                            inp.theta_outlet).reshape(n, 2)
         p_eff, tau = fluid_tractions(p, theta, kin, inp, c, open_fraction(xy, inp, c))
         force = jnp.stack([A * tau, A * p_eff], axis=1)
     else:

@@ -33,7 +33,6 @@ from typing import Any
 import numpy as np
 
 from .._jax import jnp
-from ..contact.laws import separation_where
 from ..errors import ConvergenceError
 from ..interface import (
     FilmInterface,
@@ -44,7 +43,6 @@ from ..interface import (
     pack,
 )
 from ..interface.asperity import sliding_speed_coefficients
-from ..materials import small_strain_moduli
 from ..protocol import Load, MotionProtocol, Mount, Rest
 from ..solid.assembly import SparsePattern
 from ..solid.holder import DofMap, Holder
@@ -54,6 +52,8 @@ from ..solver.integrators import GeneralizedAlpha
 from ..solver.linear import linear_solver
 from ..solver.newton import FactorReuse, ScaledIncrement, newton
 from . import seal_errors, seal_outputs, stages
+from .air_side import AirSideLayer
+from .seal_scales import offset_for_pressure, small_strain_E
 from .setup import Numerics, SealSetup
 
 
@@ -76,6 +76,7 @@ class SealState:
     profiles: dict = field(default_factory=dict)
     u: np.ndarray | None = None  # full nodal displacements (N, 2)
     content_rate: np.ndarray | None = None  # d(theta h)/dt of the film nodes over the step
+    air_side: np.ndarray | None = None  # the oil outside the x-max edge (AirSideLayer)
 
 
 class SealModel:
@@ -126,7 +127,7 @@ class SealModel:
         y_low = float(X[self.film_nodes, 1].min())
         rod_offset = setup.rod_offset
         if rod_offset is None:
-            rod_offset = _offset_for_pressure(solid_pressure, 1e-4 * _small_strain_E(material))
+            rod_offset = offset_for_pressure(solid_pressure, 1e-4 * small_strain_E(material))
         self.y_rod = y_low - rod_offset
         self.contact = RigidContact(self.film_nodes, RigidRod(y0=self.y_rod), solid_pressure,
                                     friction=setup.friction, area_law=setup.area_ratio,
@@ -144,6 +145,8 @@ class SealModel:
         self.film_params = film
         self.interface = FilmInterface(consts, solid_pressure, self.n)
         self.film_width = self.interface.film_width  # (the plane width or the rod circumference)
+        self.air_side = (AirSideLayer(motion, X[self.film_nodes[-1], 0])
+                         if setup.outlet_supply == "rod" else None)
         self.mount_interface = FilmInterface(consts._replace(enabled=False), solid_pressure,
                                              self.n)
         self._mass = self.system.mass() if self.rho_inf is not None else None
@@ -177,7 +180,7 @@ class SealModel:
         extent = float(np.ptp(X[self.film_nodes, 0]))
         height = float(np.ptp(X[:, 1]))
         self._force_scale = (abs(self.normal_force) if self.squeeze is None else
-                             _small_strain_E(material) * extent * (1.0 if width is None else width)
+                             small_strain_E(material) * extent * (1.0 if width is None else width)
                              * self.squeeze / height)
         self._force_scale = max(self._force_scale, 1e-6)
 
@@ -226,7 +229,8 @@ class SealModel:
         if sep is not None and sep.speed_dependent and "film_thickness" in old.profiles:
             h_old = jnp.asarray(old.profiles["film_thickness"])  # the gap at its own speeds
         inp = InterfaceInputs(x_old=jnp.asarray(old.x_film), theta_old=jnp.asarray(old.theta),
-                              u_rod=float(u_rod), dt=float(dt), h_old=h_old)
+                              u_rod=float(u_rod), dt=float(dt), h_old=h_old,
+                              theta_outlet=self._outlet_supply(old, u_rod * dt))
         r_loc = interface.residual(v, inp)
         r = np.concatenate([r_s, np.zeros(2 * self.n + 1)])
         g = self._gidx
@@ -241,6 +245,13 @@ class SealModel:
             return self._pattern.csr(self._pattern.assemble_numpy([k_s, j_loc]))
 
         return r, jacobian, (aux, v, inp)
+
+    def _outlet_supply(self, old: SealState, travel: float) -> float:
+        """θ of the x-max edge node in a step of rod travel ``travel`` (1: flooded)."""
+        if self.air_side is None:
+            return 1.0
+        s, h = self.motion.displacement(old.time), old.profiles.get("film_thickness", [1.0])[-1]
+        return self.air_side.supply_fraction(old.air_side, s, s + travel, float(h))
 
     def unknowns(self, state: SealState, z=None, ubar=None) -> np.ndarray:
         """The Newton unknowns Z of a state (optionally with other solid unknowns or ubar)."""
@@ -280,6 +291,7 @@ class SealModel:
             z=np.zeros(self.n_eq), v=np.zeros(self.n_eq), a=np.zeros(self.n_eq),
             material=self.solid.init_state(), contact=self.contact.init_state(),
             p=p0, theta=np.ones(n), ubar=0.0, x_film=self._X_film.copy(),
+            air_side=None if self.air_side is None else self.air_side.initial(),
         )
 
     def hold(self, state: SealState, level: float, dt: float,
@@ -359,6 +371,12 @@ class SealModel:
         outputs, profiles = seal_outputs.step_outputs(
             self, interface.profiles(v_loc, inp), solid_aux, inp, fl, float(Z[-1]), t,
             f_inertia_y, x_film, u)
+        layer = old.air_side
+        if layer is not None:  # the step's outflow at the x-max edge onto the rod or meniscus
+            s = self.motion.displacement(old.time)
+            layer = self.air_side.update(layer, s, s + inp.u_rod * dt,
+                                         outputs["flow_rate"] * dt / self.film_width)
+            outputs["air_side_oil"] = self.air_side.total(layer) * self.film_width
         rate = None
         if dt > 0 and "film_thickness" in old.profiles and "film_thickness" in profiles:
             rate = (fl[:, 1] * profiles["film_thickness"]
@@ -367,7 +385,7 @@ class SealModel:
             z=z, v=v_new, a=a_new, material=material,
             contact=solid_aux.get("contact_state", old.contact), p=fl[:, 0], theta=fl[:, 1],
             ubar=float(Z[-1]), x_film=x_film, time=t, dt=dt, outputs=outputs,
-            profiles=profiles, u=u, content_rate=rate,
+            profiles=profiles, u=u, content_rate=rate, air_side=layer,
         )
 
     # ------------------------------------------------------------------ recorder protocol
@@ -380,21 +398,3 @@ class SealModel:
 
     def profiles(self, state: SealState, t: float) -> dict[str, np.ndarray]:
         return dict(state.profiles)
-
-
-def _small_strain_E(material) -> float:
-    """Young's modulus at small strain of the rubber law (for the scales of the unknowns)."""
-    return float(small_strain_moduli(material)[2])
-
-
-def _offset_for_pressure(law, p_target: float) -> float:
-    """Separation h where the (decreasing) law p(h) equals p_target (negative: a penetration,
-    for walls that push only when penetrated)."""
-    if float(law(jnp.asarray(1e-12))) > p_target:
-        return separation_where(lambda h: float(law(jnp.asarray(h))) > p_target, 1e-12, 1e-2)
-    # a wall with no force across an open gap (smooth rod): start with a small penetration
-    lo, hi = -1e-3, 0.0
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if float(law(jnp.asarray(mid))) > p_target else (mid, hi)
-    return lo
