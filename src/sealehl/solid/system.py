@@ -15,7 +15,9 @@ build its own pattern from the same groups plus film blocks and reuse :meth:`con
 ``pressure`` [Pa] (on ``pressure_edges``), ``s_rod`` [m] (rod displacement, for friction),
 ``nodal`` (N, 2) [N] dead nodal forces, ``sliding_speed`` (n, 2) the coefficients (c0, c1) of
 each contact node's sliding speed |c0 + c1 x| [m/s] for a speed-dependent asperity law
-(:class:`~sealehl.interface.asperity.RigidContact`). Missing keys are zero.
+(:class:`~sealehl.interface.asperity.RigidContact`), ``wall_shift`` (W,) [m] the shift of each
+rigid wall along its normal (``walls``, :class:`~sealehl.solid.walls.RigidWalls`: a gland's
+groove and rod, a group of edge blocks (M, 4x4)). Missing keys are zero.
 
 The contact is any object with the :class:`NodalContact` methods (the seal–rod one is
 :class:`sealehl.interface.asperity.RigidContact`); the solid knows nothing else of it.
@@ -33,9 +35,10 @@ from .assembly import scatter_vector
 from .holder import DofMap
 from .loads import edge_pressure_blocks
 from .model import SolidModel
+from .walls import RigidWalls
 
 LOAD_KEYS = ("normal_force", "holder_displacement", "pressure", "s_rod", "nodal",
-             "sliding_speed")
+             "sliding_speed", "wall_shift")
 
 
 class NodalContact(Protocol):
@@ -58,10 +61,11 @@ class SolidSystem:
     """Assembles r and K of the solid with its supports, loads and contact (see module doc)."""
 
     def __init__(self, model: SolidModel, dofmap: DofMap, *, contact: NodalContact | None = None,
-                 pressure_edges: np.ndarray | None = None):
+                 pressure_edges: np.ndarray | None = None, walls: RigidWalls | None = None):
         self.model = model
         self.dofmap = dofmap
         self.contact = contact
+        self.walls = walls
         self.pressure_edges = None if pressure_edges is None else np.asarray(pressure_edges)
         extra = []
         if self.pressure_edges is not None:
@@ -69,6 +73,8 @@ class SolidSystem:
             extra.append((e, e))
         if contact is not None:
             extra.append(contact.groups(dofmap))
+        if walls is not None:
+            extra.append(walls.groups(dofmap))
         self.pattern = model.pattern(dofmap, extra)
         self._hold_disp = dofmap.holder is not None and dofmap.holder.mode == "displacement"
         if self._hold_disp:
@@ -90,12 +96,15 @@ class SolidSystem:
         if bad:
             raise ValueError(f"unknown load {bad[0]!r}; allowed: {', '.join(LOAD_KEYS)}")
         out = {k: jnp.asarray(loads.get(k, 0.0), dtype=float) for k in LOAD_KEYS
-               if k not in ("nodal", "sliding_speed")}
+               if k not in ("nodal", "sliding_speed", "wall_shift")}
         out["nodal"] = jnp.asarray(loads.get("nodal", np.zeros((self.model.n_nodes, 2))))
         # one shape whether given or not (a change of shape would recompile the assembly)
         n_c = 0 if self.contact is None else len(self.contact.nodes)
         out["sliding_speed"] = jnp.broadcast_to(
             jnp.asarray(loads.get("sliding_speed", 0.0), dtype=float), (n_c, 2))
+        n_w = 0 if self.walls is None else len(self.walls.walls)
+        out["wall_shift"] = jnp.broadcast_to(
+            jnp.asarray(loads.get("wall_shift", 0.0), dtype=float), (n_w,))
         return out
 
     def contributions(self, u, loads, frozen=None, dt=0.0, cstate=None, *, tangent=True):
@@ -129,6 +138,13 @@ class SolidSystem:
             r = r - scatter_vector(n, dofs, fc)
             vals.append(-Kc)
             aux.update(contact_state=cs_new, contact_pressure=pc, contact_force=fc)
+        if self.walls is not None:
+            ed = jnp.asarray(self.walls.edges)
+            fw, Kw, per_wall = self.walls.blocks(x[ed], loads["wall_shift"])
+            dofs = jnp.stack([2 * ed, 2 * ed + 1], axis=-1).reshape(-1, 4)
+            r = r - scatter_vector(n, dofs, fw)
+            vals.append(-Kw)
+            aux.update(wall_forces=per_wall)
         return r, vals, aux
 
     def _assemble(self, z, loads, frozen, dt, cstate, tangent=True):
