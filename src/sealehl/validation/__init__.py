@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 
 #: Modules (relative to this package) that define verification cases.
-MODULES: list[str] = ["film", "contact", "materials", "solid", "ehl"]
+MODULES: list[str] = ["film", "contact", "materials", "solid", "gland", "ehl"]
 
 
 @dataclass(frozen=True)

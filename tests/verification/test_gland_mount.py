@@ -1,0 +1,64 @@
+"""Static mount of an axisymmetric seal in its gland: an independent FE code, exact linear
+elasticity, Lindley, and the force balances of an axisymmetric body."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sealehl.validation import gland as cases
+
+
+def test_felupe_gives_the_same_reactions_on_the_contact_set():
+    pytest.importorskip("felupe")
+    out = cases.felupe_gland_reactions()
+    # same mesh, plain Q1, same neo-Hooke energy, the same displacements on sealehl's contact
+    # set: the same equilibrium, so only the Newton tolerances differ (measured 1e-12)
+    for key in ("rod", "bottom", "max_node"):
+        ours, theirs = out[key]
+        assert ours == pytest.approx(theirs, rel=1e-6), key
+    assert out["node_error"][0] < 1e-6  # every rod node's force, relative to the largest
+
+
+def test_small_interference_matches_open_ended_lame():
+    ratio, compression = cases.lame_ring_ratio()
+    # 16 x 16 Q1 and a 0.1 % squeeze: discretisation and nonlinearity ~1e-3 each (measured
+    # 0.9989); 0.5 %
+    assert ratio == pytest.approx(1.0, abs=5e-3)
+    # the penalty walls give way by l_c/200 + p/k each: 6 % of this 2 um interference
+    assert 0.9 < compression < 1.0
+
+
+def test_oring_in_gland_matches_lindley():
+    # Lindley's empirical free-cord fit with the plane-strain modulus; the ring (d / r = 0.5)
+    # is not a straight cord: 15 % as for the free cord (measured 1.032)
+    assert cases.lindley_gland_ratio() == pytest.approx(1.0, abs=0.15)
+
+
+@pytest.mark.parametrize("fbar", [False, True])
+def test_force_balance_of_the_mounted_ring(fbar):
+    """Axial: the walls' axial forces and the anchor's reaction add up to zero. Radial: in an
+    axisymmetric body the radial forces do not cancel; they add up to the hoop force
+    2 pi int P_33 dA_0, so the rod's and the groove bottom's radial forces differ by it."""
+    mat = cases.neo_hooke(5e6, 0.45)
+    from sealehl.models.gland_mount import GlandMount
+
+    mount = GlandMount(cases.coarse_oring_mesh(), mat, cases.oring_gland(0.15), fbar=fbar)
+    res = mount.solve(steps=6)
+    F = res.wall_forces
+    scale = res.rod_force
+    axial = sum(f[0] for f in F.values()) + res.anchor_force
+    assert abs(axial) < 1e-9 * scale  # round-off of the sums and the Newton tolerance
+    assert abs(res.anchor_force) < 1e-9 * scale  # no flank touched: nothing to balance
+    radial = sum(f[1] for f in F.values())
+    # plain Q1: the nodal sum of the radial internal forces IS the hoop force (round-off);
+    # F-bar: up to its correction term (measured 5e-4 of the hoop force, 2e-5 of the rod's)
+    tol = 1e-9 * scale if not fbar else 1e-4 * scale
+    assert radial == pytest.approx(res.hoop_force, abs=tol)
+    # the ring is stretched on the rod and pressed into the groove: the bottom carries more
+    assert res.groove_force > res.rod_force > 0
+    assert res.hoop_force < 0
+    # the rod's contact lies inside the film zone, its pressure peaks in the middle
+    assert res.rod_contact_in_film
+    k = int(np.argmax(res.rod_pressure))
+    assert abs(res.rod_x[k]) < 0.1 * cases.CORD
