@@ -24,6 +24,16 @@ from .motion import motion_for_case
 __all__ = ["build_model", "check_inputs", "mesh_for_case", "step_control"]
 
 
+def check_gland_run(case: Case) -> None:
+    """A seal in a ``[gland]`` is mounted statically (``sealehl mount``,
+    :func:`sealehl.build.gland.mount_case`); the coupled run in a gland is not built yet."""
+    if case.gland is not None:
+        raise CaseError("gland: the coupled run of a seal in a gland (film, sealed pressure, "
+                        "strokes) is not built yet; mount it statically with `sealehl mount "
+                        "CASE` (Python: sealehl.build.gland.mount_case(case)), or remove "
+                        "[gland] to run the seal on a holder")
+
+
 def check_solver_options(case: Case) -> None:
     """Error control (``solver.error_tolerance``) needs the seal model's error estimates, and
     reused factorizations (``solver.reuse_factorization``) its Newton."""
@@ -54,6 +64,7 @@ def check_inputs(case: Case) -> None:
     estimate, the motion table, the mesh, the rod's spectrum — without building the model
     (CaseError; :func:`~sealehl.simulation.run` calls it before it touches the output folder
     and starts the stationary run, then builds the model while that run starts)."""
+    check_gland_run(case)
     check_work(case, motion_for_case(case.motion).end_time)  # (reads the motion table)
     check_solver_options(case)
     if case.geometry.kind == "slider" and case.geometry.profile == "table":
@@ -73,6 +84,7 @@ def build_model(case: Case):
     """The model object for a case: the rigid-pad film model or the coupled seal model.
 
     A case whose estimated work exceeds its ``solver`` limits is refused first (CaseError)."""
+    check_gland_run(case)
     motion = motion_for_case(case.motion)
     check_work(case, motion.end_time)
     check_solver_options(case)

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from ..errors import CaseError
 from .film import Film, Lubricant
 from .geometry import Geometry
+from .gland import Gland, check_gland_case
 from .material import Material
 from .motion import Motion
 from .quantities import Section, Text
@@ -38,6 +39,12 @@ class Case(Section):
     load: Load | None = None
     friction: Friction = Friction()
     dynamics: Dynamics = Dynamics()
+    gland: Gland | None = None
+
+    @model_validator(mode="after")
+    def _check_gland(self) -> Case:
+        check_gland_case(self)
+        return self
 
 
 #: The case fields each command reads (None: the whole :class:`Case`).

@@ -120,7 +120,8 @@ class Load(Section):
 
     @model_validator(mode="after")
     def _one_load(self) -> Load:
-        if (self.normal_force is None) == (self.squeeze is None):
+        # (neither: only for a seal in a [gland], checked with the whole case)
+        if self.normal_force is not None and self.squeeze is not None:
             raise ValueError('give exactly one of normal_force (e.g. "31.1 N") or squeeze '
                              '(e.g. "0.5 mm")')
         return self

@@ -17,7 +17,7 @@ import typer
 from ..errors import BareNumberWarning, CaseError, SimulationError
 
 # the commands register themselves on `app` when their modules are imported
-from . import contact, material, run, stribeck, sweep  # noqa: F401  (and validate, fit, fit-prony)
+from . import contact, material, mount, run, stribeck, sweep  # noqa: F401  (and validate, fit, fit-prony)
 from ._app import app, debug_on
 
 __all__ = ["app", "main"]
@@ -26,7 +26,8 @@ __all__ = ["app", "main"]
 def _case_of(argv: list[str]) -> str:
     """The case (or input file) a command line names, for the internal-error message."""
     words = [a for a in argv if not a.startswith("-")]
-    commands = {"run", "validate", "contact", "material", "fit", "fit-prony", "stribeck", "sweep"}
+    commands = {"run", "validate", "contact", "material", "fit", "fit-prony", "stribeck", "sweep",
+                "mount"}
     rest = [a for a in words if a not in commands]
     if words and words[0] == "validate":
         return "the verification cases"

@@ -1,0 +1,59 @@
+"""``sealehl mount``: the static mount in a gland from the command line; impossible glands."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+SEALEHL = [sys.executable, "-c", "from sealehl.cli import main; main()"]
+
+
+def _run(*args):
+    return subprocess.run([*SEALEHL, *args], capture_output=True, text=True, timeout=600,
+                          check=False)
+
+
+@pytest.fixture()
+def example(repo):
+    return str(repo / "examples" / "rod_seal" / "oring_gland.toml")
+
+
+def test_mount_writes_the_forces_and_the_rod_pressure(tmp_path, example):
+    out = tmp_path / "out"
+    proc = _run("mount", example, "-o", str(out))
+    assert proc.returncode == 0, proc.stderr
+    with (out / "mount_forces.csv").open(encoding="utf-8") as f:
+        rows = {r["wall"]: r for r in csv.DictReader(f)}
+    rod = float(rows["rod"]["radial_force_N"])
+    bottom = float(rows["bottom"]["radial_force_N"])
+    hoop = float(rows["hoop"]["radial_force_N"])
+    # the example's number (measured 256.98 N; gmsh's mesh may differ by round-off between
+    # platforms: 1e-3)
+    assert rod == pytest.approx(256.98, rel=1e-3)
+    # axisymmetric radial balance: rod + bottom = hoop force (F-bar: 1e-4 of the rod force)
+    assert rod + bottom == pytest.approx(hoop, abs=1e-4 * rod)
+    p = np.loadtxt(out / "mount_pressure.csv", delimiter=",", skiprows=1)
+    assert p[:, 1].max() > 0 and p[0, 1] == 0 and p[-1, 1] == 0  # contact inside the film
+    assert "interference 0.63 mm" in proc.stdout
+
+
+def test_impossible_gland_exits_2_naming_the_field(tmp_path, example):
+    out = tmp_path / "out"
+    proc = _run("mount", example, "-o", str(out), "--set", 'gland.depth="4 mm"')
+    assert proc.returncode == 2
+    assert "gland.depth = 4 mm" in proc.stderr and "not positive" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not out.exists()  # nothing written
+    proc = _run("mount", example, "-o", str(out), "--set", 'gland.width="3 mm"')
+    assert proc.returncode == 2
+    assert "gland.width = 3 mm: the seal is larger than the groove" in proc.stderr
+
+
+def test_run_in_a_gland_is_refused_until_it_is_built(tmp_path, example):
+    proc = _run("run", example, "-o", str(tmp_path / "out"), "--no-progress")
+    assert proc.returncode == 2
+    assert "sealehl mount" in proc.stderr
