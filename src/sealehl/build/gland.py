@@ -3,7 +3,8 @@
 :func:`gland_for_case` gives the :class:`~sealehl.models.gland.Gland`; :func:`gland_mount_for_case`
 the :class:`~sealehl.models.gland_mount.GlandMount` of the case's seal mesh and rubber (the
 mesh placed in the groove; an impossible gland is a CaseError naming the field);
-:func:`mount_case` solves it.
+:func:`mount_case` solves it and ramps the sealed pressure
+(:class:`~sealehl.models.gland_pressure.GlandPressure`).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from ..case import Case
 from ..errors import CaseError
 from ..models.gland import Gland
 from ..models.gland_mount import GlandMount, MountedSeal
+from ..models.gland_pressure import GlandPressure, PressurisedSeal
 from .budget import check_mesh
 from .material import material_for_case
 
@@ -40,10 +42,17 @@ def gland_mount_for_case(case: Case) -> GlandMount:
     return GlandMount(mesh, getattr(material, "base", material), gland)
 
 
-def mount_case(case: Case) -> MountedSeal:
-    """Mount the case's seal in its gland (static, by interference)."""
+def mount_case(case: Case) -> tuple[MountedSeal, PressurisedSeal | None]:
+    """Mount the case's seal in its gland (static, by interference), then ramp the sealed
+    pressure ``gland.pressure`` onto it (None where it is 0)."""
     steps = case.load.mount_steps if case.load is not None else 8
-    return gland_mount_for_case(case).solve(steps=steps)
+    mount = gland_mount_for_case(case)
+    mounted = mount.solve(steps=steps)
+    if not case.gland.pressure > 0:
+        return mounted, None
+    sealed = GlandPressure(mount, case.gland.pressure).solve(
+        mounted, levels=case.gland.pressure_steps)
+    return mounted, sealed
 
 
 __all__ = ["gland_for_case", "gland_mount_for_case", "mount_case"]

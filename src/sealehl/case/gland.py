@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from .quantities import Coordinate, Length, Section
+from .quantities import Coordinate, Length, Pressure, Section
 
 
 class Gland(Section):
@@ -24,6 +24,10 @@ class Gland(Section):
                           "the seal's axial length")
     position: Coordinate = Field(0.0, description="axial position of the groove's centre (the "
                                  "pressure-side flank at position - width / 2)")
+    pressure: Pressure = Field(0.0, ge=0.0, description='sealed (gauge) pressure on the x-min '
+                               'side, ramped after the mount, e.g. "10 MPa"; the film\'s '
+                               "inlet pressure too; atmospheric (0) on the other side")
+    pressure_steps: int = Field(8, ge=1, le=1000, description="equal steps of the pressure ramp")
 
 
 def check_gland_case(case) -> None:
@@ -47,6 +51,12 @@ def check_gland_case(case) -> None:
             "interference (its radial height against gland.depth), not by a force: on an "
             "axisymmetric seal a radial force is not what reaches the rod (the hoop stress "
             "carries part of it, docs/gland.md); remove load.normal_force")
+    p_in = case.film.inlet_pressure
+    if gland.pressure > 0 and p_in not in (0.0, gland.pressure):
+        raise ValueError(
+            f"film.inlet_pressure = {p_in:g} Pa and gland.pressure = {gland.pressure:g} Pa: the "
+            "sealed pressure is the film's pressure-side edge pressure; give it once, as "
+            "gland.pressure")
     if load is not None and load.squeeze is not None:
         raise ValueError(
             f"load.squeeze = {load.squeeze:g} m: a seal in a [gland] is squeezed by the fit: "

@@ -29,11 +29,13 @@ def edge_pressure_force(xe: jnp.ndarray, p, *, axisymmetric: bool, width: float 
 
 
 def edge_pressure_blocks(x_edges: jnp.ndarray, p, *, axisymmetric: bool, width: float = 1.0):
-    """(f (M, 4), K = df/dx (M, 4, 4)) for edges with positions x_edges (M, 2, 2)."""
+    """(f (M, 4), K = df/dx (M, 4, 4)) for edges with positions x_edges (M, 2, 2); ``p`` one
+    pressure for all edges or one per edge (M,) [Pa] (a gland's wetted edges)."""
 
-    def f(v):
-        return edge_pressure_force(v.reshape(2, 2), p, axisymmetric=axisymmetric,
+    def f(v, pe):
+        return edge_pressure_force(v.reshape(2, 2), pe, axisymmetric=axisymmetric,
                                    width=width).ravel()
 
     v = x_edges.reshape(-1, 4)
-    return jax.vmap(f)(v), jax.vmap(jax.jacfwd(f))(v)
+    pe = jnp.broadcast_to(jnp.asarray(p, dtype=float), v.shape[:1])
+    return jax.vmap(f)(v, pe), jax.vmap(jax.jacfwd(f))(v, pe)

@@ -78,3 +78,14 @@ def test_gland_of_the_case():
                                              "position": "-0.5 mm"})))
     assert (g.rod_radius, g.bottom_radius) == pytest.approx((10e-3, 12.9e-3), rel=1e-15)
     assert (g.inlet_flank, g.outlet_flank) == pytest.approx((-2.9e-3, 1.9e-3), rel=1e-12)
+
+
+def test_sealed_pressure_is_given_once():
+    case = case_from_dict(_case({"depth": "2.9 mm", "width": "4.8 mm", "pressure": "10 MPa"}))
+    assert case.gland.pressure == pytest.approx(10e6, rel=1e-15)
+    with pytest.raises(CaseError, match=r"film.inlet_pressure = 5e\+06 Pa and gland.pressure = "
+                                        r"1e\+07 Pa: .* give it once"):
+        case_from_dict(_case({"depth": "2.9 mm", "width": "4.8 mm", "pressure": "10 MPa"},
+                             film={"inlet_pressure": "5 MPa"}))
+    with pytest.raises(CaseError, match=r"gland.pressure"):
+        case_from_dict(_case({"depth": "2.9 mm", "width": "4.8 mm", "pressure": "-1 MPa"}))

@@ -72,16 +72,22 @@ def test_wall_jacobian_matches_finite_differences():
     assert np.abs(np.asarray(f)).max() > 0.0
 
 
-def test_system_tangent_with_walls_matches_finite_differences():
+@pytest.mark.parametrize("wetted", [False, True])
+def test_system_tangent_with_walls_matches_finite_differences(wetted):
+    """The solid with the gland's walls, and (wetted) a follower pressure on some of the
+    boundary edges, one pressure per edge (the sealed pressure on the wetted side)."""
     mesh = rectangle(W, H, 4, 3, y0=R0)
     walls = _gland_walls(mesh)
     model = SolidModel(mesh, MAT, plane="axisymmetric")
     dm = DofMap(mesh.n_nodes, fixed=[(np.array([0]), 0)])
-    system = SolidSystem(model, dm, walls=walls)
+    edges = mesh.boundary_edges()
+    system = SolidSystem(model, dm, walls=walls, pressure_edges=edges if wetted else None)
     rng = np.random.default_rng(5)
     u = rng.normal(size=(mesh.n_nodes, 2)) * 3 * L_WALL
     z = dm.restrict(u)
     loads = {"wall_shift": walls.shifts(rod=2 * L_WALL)}
+    if wetted:
+        loads["pressure"] = 1e5 * (np.arange(len(edges)) % 3 == 0)
     _, K, aux = system(z, loads)
     assert np.abs(np.asarray(aux["wall_forces"])).max() > 0.0
     errs = []
