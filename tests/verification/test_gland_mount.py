@@ -62,3 +62,33 @@ def test_force_balance_of_the_mounted_ring(fbar):
     assert res.rod_contact_in_film
     k = int(np.argmax(res.rod_pressure))
     assert abs(res.rod_x[k]) < 0.1 * cases.CORD
+
+
+@pytest.mark.parametrize("shape", ["rectangle", "lip"])
+def test_other_cross_sections_mount_in_a_gland(shape):
+    """A rectangular ring and a lip profile (gmsh) placed and mounted the same way: the same
+    balances hold (axial to round-off, radial with the hoop force to the F-bar term)."""
+    from sealehl.geometry import lip_mesh, rectangle_mesh
+    from sealehl.models.gland import Gland
+    from sealehl.models.gland_mount import GlandMount
+
+    R = cases.ROD_RADIUS
+    if shape == "rectangle":
+        mesh = rectangle_mesh(3e-3, 3e-3, contact_element_size=150e-6, element_size=300e-6,
+                              y0=R)
+        gland = Gland(R, depth=2.7e-3, width=4e-3)
+    else:  # the rod-seal lip of docs/geometry.md, its film from (-2, 0.6) to (1, 0.5) mm
+        pts = np.array([[-2, 0.6], [0, 0], [1, 0.5], [2, 1], [2, 3], [-2, 3], [-2.5, 1.5]])
+        mesh = lip_mesh(pts * 1e-3 + [0, R], contact_element_size=80e-6, element_size=400e-6,
+                        film_segment=(0, 2), held_segment=(4, 5), spline=True)
+        gland = Gland(R, depth=2.85e-3, width=5e-3, position=-0.25e-3)
+    res = GlandMount(mesh, cases.neo_hooke(5e6, 0.45), gland).solve(steps=8)
+    assert res.fit.interference == pytest.approx(res.fit.height - gland.depth, rel=1e-12)
+    assert abs(sum(f[0] for f in res.wall_forces.values()) + res.anchor_force) < 1e-9 * \
+        res.rod_force
+    radial = sum(f[1] for f in res.wall_forces.values())
+    assert radial == pytest.approx(res.hoop_force, abs=1e-4 * res.rod_force)
+    assert res.groove_force > res.rod_force > 0
+    # a lip touches the rod with its tip, inside its film zone; a rectangle along its whole
+    # bottom, which is its film zone (so the contact reaches the zone's ends)
+    assert res.rod_contact_in_film == (shape == "lip")
