@@ -11,6 +11,8 @@ The public API (everything the CLI does is a function here):
 - :func:`validate` — run the verification cases against their references
 - :func:`contact_table_for_case`, :func:`write_contact_files` — Persson contact curves of a case
   (what ``sealehl contact`` writes); :func:`contact_curves` for a spectrum and modulus
+- :func:`mount_case`, :func:`write_mount_files` — a rod seal mounted in its ``[gland]`` by
+  interference and sealing ``gland.pressure`` (static; what ``sealehl mount`` writes)
 - :func:`sweep` — a parameter sweep of a case on a Dask cluster, one Dataset
   (``sealehl sweep SWEEP.toml``; :mod:`sealehl.studies`)
 
@@ -39,6 +41,8 @@ _LAZY = {
     "contact_table_for_case": "sealehl.build.contact",
     "write_contact_files": "sealehl.cli.contact",
     "sweep": "sealehl.studies.sweep",
+    "mount_case": "sealehl.build.gland",
+    "write_mount_files": "sealehl.cli.mount",
 }
 
 __all__ = [
@@ -54,6 +58,7 @@ __all__ = [
     "contact_table_for_case",
     "load_case",
     "load_results",
+    "mount_case",
     "resume",
     "run",
     "simulate",
@@ -61,6 +66,7 @@ __all__ = [
     "sweep",
     "validate",
     "write_contact_files",
+    "write_mount_files",
 ]
 
 
