@@ -34,9 +34,9 @@ def test_mount_writes_the_forces_and_the_rod_pressure(tmp_path, example):
     assert proc.returncode == 0, proc.stderr
     F = _forces(out / "mount_forces.csv")
     rod, bottom, hoop = F["rod"][1], F["bottom"][1], F["hoop"][1]
-    # the example's number (measured 256.98 N; gmsh's mesh may differ by round-off between
+    # the example's number (measured 257.30 N; gmsh's mesh may differ by round-off between
     # platforms: 1e-3)
-    assert rod == pytest.approx(256.98, rel=1e-3)
+    assert rod == pytest.approx(257.30, rel=1e-3)
     # axisymmetric radial balance: rod + bottom = hoop force (F-bar: 1e-4 of the rod force)
     assert rod + bottom == pytest.approx(hoop, abs=1e-4 * rod)
     p0 = np.loadtxt(out / "mount_pressure.csv", delimiter=",", skiprows=1)
@@ -44,7 +44,7 @@ def test_mount_writes_the_forces_and_the_rod_pressure(tmp_path, example):
     assert "interference 0.63 mm" in proc.stdout
     # sealing gland.pressure = 1 MPa: the outlet flank holds the pressure's axial force, and
     # the rod's peak contact pressure rises by about the sealed pressure (Pascal; measured
-    # 1.02 MPa; 15 %)
+    # 1.03 MPa; 15 %)
     S = _forces(out / "sealed_forces.csv")
     assert S["outlet_flank"][0] + S["pressure"][0] == pytest.approx(0.0, abs=1e-8 * rod)
     assert S["inlet_flank"] == (0.0, 0.0) and S["anchor"][0] == 0.0

@@ -144,11 +144,13 @@ class GlandPressure:
             target = min(1.0, level + step)
             z0 = z if z_prev is None else z + (z - z_prev[0]) * (target - level) / z_prev[1]
             out = self._level(target, z0, wet, test, max_sweeps)
-            if out is None:
+            if isinstance(out, str):
                 step *= 0.5
                 if step < min_step:
-                    raise ConvergenceError(f"sealed pressure at {target * self.pressure:.4g} "
-                                           "Pa: Newton did not converge")
+                    raise ConvergenceError(
+                        f"sealed pressure at {target * self.pressure:.4g} Pa: {out} (the "
+                        "frictionless seal can lose its stiffness where a coarse boundary "
+                        "mesh meets the groove: docs/gland.md, 'Range')")
                 continue
             res, wet, n = out
             its += n
@@ -166,19 +168,19 @@ class GlandPressure:
 
     def _level(self, level, z0, wet, test, max_sweeps):
         """(Newton result, wetted edges, iterations) at ``level``, the wetted set made
-        consistent with its solution; None if Newton fails."""
+        consistent with its solution; or why not (a text)."""
         its = 0
         for _ in range(max_sweeps):
             res = newton(lambda v, wt=wet: self.system(v, self.loads(level, wt)), z0,
                          test=test, linear=SparseLU())
             its += res.iterations
             if not res.converged:
-                return None
+                return "Newton did not converge"
             new = self._wet(np.asarray(res.aux["u"]), level)
             if np.array_equal(new, wet):
                 return res, wet, its
             wet, z0 = new, res.z
-        return None
+        return f"the wetted boundary did not settle in {max_sweeps} passes"
 
 
 def contact_pressure(walls, penalty, x: np.ndarray) -> np.ndarray:
