@@ -88,3 +88,15 @@ def test_wetted_side_of_a_block():
     pc[mesh.node_sets["bottom"][:2]] = 0.5  # the oil enters the contact up to the pressure
     wet = wetted_edges(loop, pc, 1.0, mesh.nodes)
     assert wet.sum() == 4  # two more edges along the bottom, up to the node pressed at 2
+
+
+def test_felupe_gives_the_same_reactions_sealing():
+    """FElupe on the same mesh (plain Q1, the same neo-Hooke), sealehl's contact sets with
+    their normal displacements prescribed and the sealed pressure on sealehl's wetted edges
+    as the nodal forces it has at that solution: the same equilibrium (measured 2e-12)."""
+    pytest.importorskip("felupe")
+    out = cases.felupe_sealed_reactions(P)
+    for key in ("rod", "bottom", "max_node", "outlet_flank"):
+        ours, theirs = out[key]
+        assert ours == pytest.approx(theirs, rel=1e-6), key
+    assert out["node_error"][0] < 1e-6

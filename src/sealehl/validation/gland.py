@@ -1,7 +1,8 @@
 """Verification of the static mount in a gland: an independent FE code, open-ended Lame, Lindley.
 
 - :func:`felupe_gland_reactions`: sealehl's converged contact set, its normal displacements
-  prescribed in FElupe (same mesh, plain Q1, same neo-Hooke energy): the same reactions.
+  prescribed in FElupe (same mesh, plain Q1, same neo-Hooke energy): the same reactions;
+  :func:`felupe_sealed_reactions` the same sealing a pressure.
 - :func:`lame_ring_ratio`: a rectangular ring squeezed radially between the frictionless rod
   and groove bottom by a small interference, free ends: the radial force against the exact
   linear-elastic solution (Lame with sigma_xx = 0).
@@ -56,55 +57,96 @@ def prescribed_contact_dofs(mounted: MountedSeal, walls) -> dict[int, float]:
     return out
 
 
+def felupe_reactions(mesh, mat, fixed: dict[int, float], f_ext=None, u0=None) -> np.ndarray:
+    """f_int - f_ext (N, 2) [N] of FElupe's equilibrium on ``mesh`` (axisymmetric, plain Q1,
+    neo-Hooke of ``mat``'s small-strain G and K) with the flat DOFs ``fixed`` prescribed and
+    the dead nodal forces ``f_ext`` (N, 2), both ramped in 6 steps from zero, or, from the
+    start ``u0`` (N, 2), at once; by its own Newton: the reactions at the prescribed DOFs, ~0
+    elsewhere."""
+    import felupe as fem
+    import scipy.sparse.linalg as spla
+
+    dofs = np.array(sorted(fixed))
+    values = np.array([fixed[d] for d in dofs])
+    G, K = mat.small_strain_shear_modulus, mat.bulk_modulus
+    field = fem.FieldContainer([fem.FieldAxisymmetric(fem.RegionQuad(
+        fem.Mesh(mesh.nodes, mesh.cells, "quad")), dim=2)])
+    solid = fem.SolidBody(fem.NeoHooke(mu=G, bulk=K), field)
+    n = 2 * mesh.n_nodes
+    f_ext = np.zeros(n) if f_ext is None else np.ravel(f_ext)
+    free = np.setdiff1d(np.arange(n), dofs)
+    u = np.zeros(n) if u0 is None else np.ravel(u0).copy()
+    for level in np.linspace(0.0, 1.0, 7)[1:] if u0 is None else [1.0]:
+        u[dofs] = level * values
+        for _ in range(30):
+            field[0].values[:] = u.reshape(-1, 2)
+            r = np.asarray(solid.assemble.vector(field).todense()).ravel() - level * f_ext
+            if np.linalg.norm(r[free]) <= 1e-12 * np.linalg.norm(r[dofs]):
+                break
+            Kmat = solid.assemble.matrix(field).tocsr()
+            u[free] -= spla.spsolve(Kmat[free][:, free].tocsc(), r[free])
+        else:
+            raise RuntimeError(f"FElupe's Newton did not converge: {np.linalg.norm(r[free]):.3g} "
+                               f"of {np.linalg.norm(r[dofs]):.3g} at level {level:.3g}")
+    field[0].values[:] = u.reshape(-1, 2)
+    return (np.asarray(solid.assemble.vector(field).todense()).ravel() - f_ext).reshape(-1, 2)
+
+
+def _compare(ours, theirs: np.ndarray) -> dict[str, tuple[float, float]]:
+    fw = ours.nodal_wall_forces
+    rod, bottom = (np.array(sorted(ours.contact_sets[k])) for k in ("rod", "bottom"))
+    mine = {"rod": ours.wall_forces["rod"][1], "bottom": ours.wall_forces["bottom"][1],
+            "max_node": float(np.abs(fw[0, rod, 1]).max())}
+    other = {"rod": float(theirs[rod, 1].sum()), "bottom": float(theirs[bottom, 1].sum()),
+             "max_node": float(np.abs(theirs[rod, 1]).max())}
+    out = {k: (mine[k], other[k]) for k in mine}
+    out["node_error"] = (float(np.abs(theirs[rod, 1] - fw[0, rod, 1]).max()
+                               / np.abs(fw[0, rod, 1]).max()), 0.0)
+    return out
+
+
 @cache
 def felupe_gland_reactions(squeeze: float = 0.15) -> dict[str, tuple[float, float]]:
     """{quantity: (sealehl, FElupe)}: the radial force of the rod and of the groove bottom on
     the seal and the largest nodal contact force [N], an O-ring (neo-Hooke, E = 5 MPa,
     nu = 0.45, plain Q1) mounted in a gland by sealehl; FElupe solves the same mesh with the
     normal displacements of sealehl's contact nodes (and the anchor's axial one) prescribed,
-    tangential ones free (frictionless), by its own Newton, and its reactions are the
-    internal forces at those DOFs."""
-    import felupe as fem
-    import scipy.sparse.linalg as spla
-
+    tangential ones free (frictionless), by its own Newton (:func:`felupe_reactions`), and its
+    reactions are the internal forces at those DOFs. ``node_error``: the largest difference
+    of a rod node's force over the largest."""
     mat = neo_hooke(5e6, 0.45)
     mount = GlandMount(coarse_oring_mesh(), mat, oring_gland(squeeze), fbar=False)
     ours = mount.solve(steps=6, rtol=1e-13)
-    fixed = prescribed_contact_dofs(ours, mount.walls)
-    dofs = np.array(sorted(fixed))
-    values = np.array([fixed[d] for d in dofs])
+    theirs = felupe_reactions(ours.mesh, mat, prescribed_contact_dofs(ours, mount.walls))
+    return _compare(ours, theirs)
 
-    m = ours.mesh
-    G, K = mat.small_strain_shear_modulus, mat.bulk_modulus
-    field = fem.FieldContainer([fem.FieldAxisymmetric(fem.RegionQuad(
-        fem.Mesh(m.nodes, m.cells, "quad")), dim=2)])
-    solid = fem.SolidBody(fem.NeoHooke(mu=G, bulk=K), field)
-    n = 2 * m.n_nodes
-    free = np.setdiff1d(np.arange(n), dofs)
-    u = np.zeros(n)
-    for level in np.linspace(0.0, 1.0, 7)[1:]:  # the prescribed displacements in 6 steps
-        u[dofs] = level * values
-        for _ in range(30):
-            field[0].values[:] = u.reshape(-1, 2)
-            r = np.asarray(solid.assemble.vector(field).todense()).ravel()
-            if np.linalg.norm(r[free]) <= 1e-12 * np.linalg.norm(r[dofs]):
-                break
-            Kmat = solid.assemble.matrix(field).tocsr()
-            u[free] -= spla.spsolve(Kmat[free][:, free].tocsc(), r[free])
-        else:
-            raise RuntimeError("FElupe's Newton did not converge")
-    field[0].values[:] = u.reshape(-1, 2)
-    r = np.asarray(solid.assemble.vector(field).todense()).ravel().reshape(-1, 2)
 
-    fw = ours.nodal_wall_forces
-    rod, bottom = (np.array(sorted(ours.contact_sets[k])) for k in ("rod", "bottom"))
-    theirs = {"rod": float(r[rod, 1].sum()), "bottom": float(r[bottom, 1].sum()),
-              "max_node": float(np.abs(r[rod, 1]).max())}
-    mine = {"rod": ours.wall_forces["rod"][1], "bottom": ours.wall_forces["bottom"][1],
-            "max_node": float(np.abs(fw[0, rod, 1]).max())}
-    node_error = float(np.abs(r[rod, 1] - fw[0, rod, 1]).max() / np.abs(fw[0, rod, 1]).max())
-    out = {k: (mine[k], theirs[k]) for k in mine}
-    out["node_error"] = (node_error, 0.0)
+@cache
+def felupe_sealed_reactions(pressure: float = 0.5e6) -> dict[str, tuple[float, float]]:
+    """As :func:`felupe_gland_reactions`, sealing ``pressure`` [Pa]: the flank's contact set
+    prescribed too, and the follower pressure on sealehl's wetted edges given to FElupe as the
+    dead nodal forces it has at sealehl's solution (:func:`~sealehl.solid.loads.
+    edge_pressure_blocks` there): the same equilibrium. Also ``outlet_flank`` (axial)."""
+    from .._jax import jnp
+    from ..models.gland_pressure import GlandPressure
+    from ..solid.loads import edge_pressure_blocks
+
+    mat = neo_hooke(5e6, 0.45)
+    mount = GlandMount(coarse_oring_mesh(), mat, oring_gland(0.15), fbar=False)
+    sealed = GlandPressure(mount, pressure).solve(mount.solve(steps=6), rtol=1e-13)
+    ours = sealed.mounted
+    x = ours.mesh.nodes + ours.u
+    f, _ = edge_pressure_blocks(jnp.asarray(x[sealed.wetted]), pressure, axisymmetric=True)
+    f_ext = np.zeros((ours.mesh.n_nodes, 2))
+    np.add.at(f_ext, sealed.wetted.ravel(), np.asarray(f).reshape(-1, 2))
+    # (from sealehl's solution: the seal's millimetre of axial travel onto the flank, put on
+    # the contact nodes alone, would invert FElupe's cells on a ramp from zero; its Newton
+    # still has to bring its own residual to 1e-12)
+    theirs = felupe_reactions(ours.mesh, mat, prescribed_contact_dofs(ours, mount.walls), f_ext,
+                              u0=ours.u)
+    out = _compare(ours, theirs)
+    flank = ours.contact_sets["outlet_flank"]
+    out["outlet_flank"] = (ours.wall_forces["outlet_flank"][0], float(theirs[flank, 0].sum()))
     return out
 
 
