@@ -8,11 +8,15 @@ allowed keys (used here, by ``[geometry]`` kinds and by the sections a command r
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 
 from pydantic import BaseModel, ValidationError
 
 from ..errors import close_match_hint
+
+#: A message that starts with the field it is about (``load.squeeze = ...: ``, ``gland: ``).
+_NAMES_FIELD = re.compile(r"^[a-z_]+(\.[a-z_0-9]+)*( = [^:]*)?: ")
 
 
 def unknown_key(key: object, allowed: Iterable[str], where: str) -> str:
@@ -70,7 +74,10 @@ def error_lines(exc: ValidationError, root: type[BaseModel]) -> list[str]:
             value = err.get("input")
             shown = "" if isinstance(value, dict) else f" = {value!r}"
             shown = shown if len(shown) <= 63 else shown[:60] + "..."
-            lines.append(f"{path or 'case'}{shown}: {msg}")
+            if not path and _NAMES_FIELD.match(msg):  # a whole-case check names its field
+                lines.append(msg)
+            else:
+                lines.append(f"{path or 'case'}{shown}: {msg}")
     return lines
 
 
