@@ -92,3 +92,26 @@ def test_other_cross_sections_mount_in_a_gland(shape):
     # a lip touches the rod with its tip, inside its film zone; a rectangle along its whole
     # bottom, which is its film zone (so the contact reaches the zone's ends)
     assert res.rod_contact_in_film == (shape == "lip")
+
+
+def test_an_imported_mesh_mounts_like_the_meshed_oring(tmp_path):
+    """geometry.kind = "mesh": the O-ring written as .msh and read back is placed and mounted
+    by the case path (sealehl.mount_case) with the same rod force as the mesh itself (the
+    roundtrip is bit-identical: 1e-12)."""
+    import sealehl
+    from sealehl.geometry import write_msh
+    from sealehl.models.gland_mount import GlandMount
+
+    mesh = cases.coarse_oring_mesh()
+    write_msh(mesh, tmp_path / "oring.msh")
+    case = sealehl.case_from_dict({
+        "geometry": {"kind": "mesh", "file": str(tmp_path / "oring.msh"),
+                     "plane": "axisymmetric", "rod_radius": cases.ROD_RADIUS},
+        "gland": {"depth": 0.85 * cases.CORD, "width": 1.4 * cases.CORD},
+        "material": {"model": "neo-hooke", "C10": 5e6 / (4 * 1.45), "D1": 2 / (5e6 / 0.3)},
+        "lubricant": {"kinematic_viscosity": 1e-4},
+    })
+    mounted, sealed = sealehl.mount_case(case)
+    assert sealed is None
+    direct = GlandMount(mesh, cases.neo_hooke(5e6, 0.45), cases.oring_gland(0.15)).solve()
+    assert mounted.rod_force == pytest.approx(direct.rod_force, rel=1e-12)
