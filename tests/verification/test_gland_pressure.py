@@ -8,6 +8,7 @@ from functools import cache
 import numpy as np
 import pytest
 
+from sealehl.errors import SimulationError
 from sealehl.models.gland_mount import GlandMount
 from sealehl.models.gland_pressure import (
     GlandPressure,
@@ -88,6 +89,9 @@ def test_wetted_side_of_a_block():
     pc[mesh.node_sets["bottom"][:2]] = 0.5  # the oil enters the contact up to the pressure
     wet = wetted_edges(loop, pc, 1.0, mesh.nodes)
     assert wet.sum() == 4  # two more edges along the bottom, up to the node pressed at 2
+    with pytest.raises(SimulationError, match=r"sealed pressure \(3 Pa\) reaches round the "
+                                              r"whole seal.*leaks"):
+        wetted_edges(loop, pc, 3.0, mesh.nodes)  # pressed less than the oil everywhere
 
 
 def test_felupe_gives_the_same_reactions_sealing():

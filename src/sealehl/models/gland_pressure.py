@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._jax import jnp
-from ..errors import ConvergenceError
+from ..errors import CaseError, ConvergenceError, SimulationError
 from ..solid.holder import DofMap
 from ..solid.loads import edge_pressure_blocks
 from ..solid.system import SolidSystem
@@ -44,7 +44,8 @@ def boundary_loop(edges: np.ndarray) -> np.ndarray:
     for _ in range(len(edges) - 1):
         order.append(nxt[int(edges[order[-1], 1])])
     if int(edges[order[-1], 1]) != int(edges[0, 0]) or len(set(order)) != len(edges):
-        raise ValueError("the seal's boundary is not one closed loop")
+        raise CaseError("gland: the seal's boundary is not one closed loop (a cross-section "
+                        "with a hole or in pieces); the sealed pressure needs one piece")
     return edges[np.array(order)]
 
 
@@ -54,10 +55,11 @@ def wetted_edges(loop: np.ndarray, contact_pressure: np.ndarray, p: float,
     penetration). From the seal's x-min node that no wall presses (the pressure side), both
     ways round the boundary, up to the first node whose contact pressure (any wall, (N,))
     reaches p: the oil enters a contact wherever the contact pressure is below its own.
-    ValueError if no node on the pressure side is free, or the oil reaches round the seal."""
+    SimulationError if no node is free, or the oil reaches round the seal (it leaks)."""
     free = np.flatnonzero(contact_pressure <= 0)
     if len(free) == 0:
-        raise ValueError("no free boundary on the pressure side: the seal fills the groove")
+        raise SimulationError("no free boundary on the pressure side: the seal fills the "
+                              "groove, and the sealed pressure has nowhere to act")
     seed = int(free[np.argmin(x[free, 0])])
     starts = {int(a): k for k, (a, _) in enumerate(loop)}
     ends = {int(b): k for k, (_, b) in enumerate(loop)}
@@ -67,8 +69,9 @@ def wetted_edges(loop: np.ndarray, contact_pressure: np.ndarray, p: float,
         for _ in range(len(loop)):
             k = starts[node] if forward else ends[node]
             if wet[k]:
-                raise ValueError("the sealed pressure reaches round the whole seal: nothing "
-                                 "presses it hard enough on the rod and the groove")
+                raise SimulationError(
+                    f"the sealed pressure ({p:.4g} Pa) reaches round the whole seal: no "
+                    "contact presses it on the rod and the groove as hard, so it leaks")
             wet[k] = True
             node = int(loop[k, 1] if forward else loop[k, 0])
             if contact_pressure[node] >= p:
