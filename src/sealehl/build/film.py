@@ -17,14 +17,18 @@ def film_parameters(case: Case, p_ref: float) -> FilmParameters:
     least the edge pressures and 1 Pa). Flow factors are scaled with the rms height of the
     rod's spectrum (``[rod]``; without one, the ground-steel default); a model built from the
     case (a factory: ``"patir-cheng"`` at ``film.surface_pattern``, ``"persson"`` from the
-    spectrum and the Persson contact table at rest) is built here."""
+    spectrum and the Persson contact table at rest) is built here. A seal in a ``[gland]``
+    has the sealed pressure ``gland.pressure`` as its pressure-side (inlet) edge pressure."""
     flow, roughness = flow_factors_for_case(case)
+    gland = getattr(case, "gland", None)
+    p_inlet = gland.pressure if gland is not None and gland.pressure > 0 else \
+        case.film.inlet_pressure
     return FilmParameters(
         eta=case.lubricant.eta,
-        p_inlet=case.film.inlet_pressure,
+        p_inlet=p_inlet,
         p_outlet=case.film.outlet_pressure,
         p_cav=case.film.cavitation_pressure,
-        p_ref=max(p_ref, abs(case.film.inlet_pressure), abs(case.film.outlet_pressure), 1.0),
+        p_ref=max(p_ref, abs(p_inlet), abs(case.film.outlet_pressure), 1.0),
         mass_conserving=case.film.cavitation == "mass-conserving",
         transient=case.film.transient,
         couette_gap=case.film.couette_gap,

@@ -89,3 +89,12 @@ def test_sealed_pressure_is_given_once():
                              film={"inlet_pressure": "5 MPa"}))
     with pytest.raises(CaseError, match=r"gland.pressure"):
         case_from_dict(_case({"depth": "2.9 mm", "width": "4.8 mm", "pressure": "-1 MPa"}))
+
+
+def test_sealed_pressure_is_the_films_inlet_pressure():
+    from sealehl.build.film import film_parameters
+
+    case = case_from_dict(_case({"depth": "2.9 mm", "width": "4.8 mm", "pressure": "10 MPa"}))
+    film = film_parameters(case, 1e6)
+    assert (film.p_inlet, film.p_outlet) == (10e6, 0.0)  # atmospheric on the other side
+    assert film.p_ref >= 10e6
