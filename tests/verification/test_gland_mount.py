@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from sealehl.validation import gland as cases
+from sealehl.validation._solid_meshes import rectangle
 
 
 def test_felupe_gives_the_same_reactions_on_the_contact_set():
@@ -115,3 +116,35 @@ def test_an_imported_mesh_mounts_like_the_meshed_oring(tmp_path):
     assert sealed is None
     direct = GlandMount(mesh, cases.neo_hooke(5e6, 0.45), cases.oring_gland(0.15)).solve()
     assert mounted.rod_force == pytest.approx(direct.rod_force, rel=1e-12)
+
+
+def test_force_control_on_an_axisymmetric_seal_reaches_the_rod_as_load_plus_hoop_force():
+    """Why a gland mounts by interference: a holder pressing an axisymmetric ring onto the
+    rod with a total radial force N puts N + H on the rod, H = 2 pi int P_33 dA_0 the hoop
+    force (plain Q1: exact to round-off); how much of N that is depends on the hoop stress the
+    holder's travel causes (here 0.945; the rig's O-ring made axisymmetric: 0.673)."""
+    from sealehl.interface import RigidContact, RigidRod, default_hard_wall
+    from sealehl.models.gland_mount import hoop_force
+    from sealehl.solid.holder import DofMap, Holder
+    from sealehl.solid.model import SolidModel
+    from sealehl.solid.system import SolidSystem
+    from sealehl.solver.static import solve_static
+
+    E, R, h = 5e6, cases.ROD_RADIUS, 1e-3
+    mesh = rectangle(2e-3, h, 8, 4, y0=R)
+    model = SolidModel(mesh, cases.neo_hooke(E, 0.45), plane="axisymmetric", fbar=False)
+    dm = DofMap(mesh.n_nodes, holder=Holder(mesh.node_sets["held"], "force"))
+    contact = RigidContact(mesh.node_sets["film"], RigidRod(y0=R),
+                           default_hard_wall(E, 0.25e-3), axisymmetric=True)
+    system = SolidSystem(model, dm, contact=contact)
+    N = 0.05 * E * 2e-3 * 2 * np.pi * (R + h)  # 5 % of E on the held face
+    u0 = np.zeros((mesh.n_nodes, 2))
+    u0[:, 1] = -2.5e-6  # start touching: the C1 wall has no stiffness at zero gap
+    st = solve_static(system.static_fun(lambda lam: {"normal_force": lam * N}),
+                      dm.restrict(u0), steps=2, first_step=0.1, rtol=1e-12)
+    aux = st[-1].aux
+    f_rod = float(np.asarray(aux["contact_force"])[:, 1].sum())
+    H = hoop_force(model, np.asarray(aux["u"]))
+    assert f_rod - N == pytest.approx(H, abs=1e-9 * N)  # radial balance, round-off
+    # the held face moves inward: compressive hoop stress, less than N reaches the rod
+    assert H < 0 and 0.9 < f_rod / N < 1.0  # measured 0.945
