@@ -47,6 +47,7 @@ def simulate(
     fields: list | None = None,
     checkpoint: str | Path | Checkpointer | None = None,
     resume: str | Path | Checkpoint | None = None,
+    initial_state: Callable | None = None,
 ) -> xr.Dataset:
     """Run a case and return its results Dataset (DESIGN.md §7 variable names, SI units).
 
@@ -71,6 +72,10 @@ def simulate(
         A checkpoint folder (or an output folder holding ``.checkpoint/``): continue that run
         (its case; give no ``case``). The result is the Dataset of the whole run, the same as
         an uninterrupted run's.
+    initial_state
+        ``initial_state(model)`` gives the state at t = 0 in place of the model's own mount
+        and rest (:func:`~sealehl.solver.stepping.run_steps`; the stationary comparison takes
+        the main run's rested state this way).
 
     If the run fails, the Dataset holds every step computed so far and has
     ``attrs["status"] == "failed"`` with the reason in ``attrs["failure"]``; no exception is
@@ -122,7 +127,8 @@ def simulate(
         try:
             if not finished:
                 for info in run_steps(model, t_end, control, model.motion.kinks,
-                                      case.output.snapshots, start=start):
+                                      case.output.snapshots, start=start,
+                                      initial=initial_state):
                     with INTERRUPTS.held():
                         for consumer in data:
                             consumer(info)
@@ -270,16 +276,23 @@ def _run_locked(case: Case, out: Path, ckpt, *, restart: bool, progress: bool,
     with INTERRUPTS:
         # the stationary variant runs in a second process meanwhile (a second core; a separate
         # interpreter, so user scripts without a __main__ guard are safe)
-        background = (StationaryProcess(stationary_variant(case), folder / STATIONARY_FOLDER)
+        # (a fresh run hands its rested state to it: the mount and rest computed once)
+        background = (StationaryProcess(stationary_variant(case), folder / STATIONARY_FOLDER,
+                                        handover=ckpt is None)
                       if case.output.compare_stationary else contextlib.nullcontext())
         try:
             with background as job:
                 # a row for each run (the child reports its steps through a file)
                 bar = (ProgressBar(end_time(case), follow=job.progress if job else None)
                        if progress else None)
+                run_hooks = [*hooks, bar] if bar else list(hooks)
+                if job:
+                    run_hooks.append(job.hand_over)
                 try:
-                    ds = simulate(None if ckpt else case, hooks=[*hooks, bar] if bar else hooks,
+                    ds = simulate(None if ckpt else case, hooks=run_hooks,
                                   fields=fields, checkpoint=saver, resume=ckpt)
+                    if job:
+                        job.hand_over(None)  # (a run that failed before t = 0: the child mounts)
                     if job:
                         stationary = job.result(wait=bar.refresh if bar else None)
                 except KeyboardInterrupt as exc:

@@ -18,6 +18,10 @@ from .case import Case, case_to_toml
 from .interrupts import INTERRUPTS
 from .io.netcdf import read_dataset
 
+#: The main run's rested state for the child (a pickle in the child's folder; ``.none`` beside
+#: it when there will be none).
+RESTED = "rested.pkl"
+
 
 class StationaryProcess:
     """:func:`~sealehl.simulation.simulate` of a case in a child Python process (a context
@@ -32,11 +36,19 @@ class StationaryProcess:
 
     The child dies with its parent (Linux: the parent-death signal; elsewhere it checks its
     parent every half second), so a killed run leaves no process behind.
+
+    With ``handover`` the child waits, after its imports and its build, for the main run's
+    rested state (:meth:`hand_over`) instead of mounting and resting the seal itself: the
+    two runs share one mount and rest (the same transient film), and the child's motion
+    starts from the very state the main run's does. The state stays in the folder, so a
+    resumed child that had not got far starts from it again.
     """
 
-    def __init__(self, case: Case, folder: str | Path | None = None):
+    def __init__(self, case: Case, folder: str | Path | None = None, *,
+                 handover: bool = False):
         self.case = case
         self._folder = None if folder is None else Path(folder)
+        self._handover = handover
 
     def __enter__(self):
         import subprocess
@@ -52,7 +64,10 @@ class StationaryProcess:
         self._results = folder / "results.nc"
         self._partial = folder / "interrupted.nc"
         self._progress = folder / "progress.txt"
+        self._rested = folder / RESTED
+        self._handed = not self._handover or self._rested.is_file()
         self._partial.unlink(missing_ok=True)
+        self._rested.with_suffix(".none").unlink(missing_ok=True)
         self._proc = None
         self._log = None
         if self._results.is_file():  # done before the run was stopped (resumed run)
@@ -65,11 +80,33 @@ class StationaryProcess:
         self._log = open(folder / "stderr.txt", "a")  # closed in __exit__
         self._proc = subprocess.Popen(
             [sys.executable, "-c", code, str(folder / "case.toml"), str(self._results),
-             str(self._progress), str(folder), str(os.getpid())],
+             str(self._progress), str(folder), str(os.getpid()), str(self._rested),
+             "wait" if not self._handed else "no-wait"],
             stdout=subprocess.DEVNULL, stderr=self._log,
             # Ctrl-C at the terminal reaches the parent only, which passes it on (interrupt)
             start_new_session=os.name == "posix")
         return self
+
+    def hand_over(self, info) -> None:
+        """A hook of the main run: give the child the state of the first step (index 0, the
+        mounted and rested seal at t = 0) to start its motion from, so that the mount and the
+        rest are computed once (both variants mount and rest on the same transient film,
+        :func:`stationary_variant`); ``None`` (the main run ended before t = 0, or without
+        handing over) lets a waiting child mount and rest itself. Once per run."""
+        if self._handed or self._folder is None:
+            return
+        if info is not None and getattr(info, "index", None) != 0:
+            return
+        import pickle
+
+        self._handed = True
+        if info is None:
+            self._rested.with_suffix(".none").write_text("")
+            return
+        scratch = self._rested.with_suffix(".tmp")
+        with open(scratch, "wb") as f:
+            pickle.dump(info.state, f, protocol=pickle.HIGHEST_PROTOCOL)
+        os.replace(scratch, self._rested)  # (whole or absent, for the waiting child)
 
     def progress(self) -> tuple[float, float, int] | None:
         """The child's last accepted step (time, dt, Newton iterations), or None before one."""

@@ -76,3 +76,31 @@ def test_a_longer_rest_drains_the_squeeze_film():
     np.testing.assert_allclose(np.add(fluid, solid), LOAD, rtol=1e-7)
     assert fluid[0] > fluid[1] > fluid[2] > 0.0, fluid
     assert fluid[2] < 0.5 * fluid[0], fluid
+
+
+def test_the_stationary_child_starts_from_the_state_it_is_handed(tmp_path):
+    # a fresh run hands its rested state to the stationary child (StationaryProcess.hand_over),
+    # so the mount and rest are computed once: the child's t = 0 is the state it was given
+    # (here one whose recorded friction is marked, which its own mount would not give), and a
+    # child told that none is coming (a main run that ended before t = 0) mounts itself
+    from types import SimpleNamespace
+
+    from sealehl.stationary import StationaryProcess
+
+    variant = stationary_variant(_rested("0 s"))
+    model = sealehl.build_model(variant)
+    state = model.initial_state()
+    own = float(state.outputs["friction_force"])
+    state.outputs = {**state.outputs, "friction_force": own + 123.0}
+    with StationaryProcess(variant, tmp_path / "handed", handover=True) as job:
+        job.hand_over(SimpleNamespace(index=0, state=state))
+        handed = job.result()
+    with StationaryProcess(variant, tmp_path / "none", handover=True) as job:
+        job.hand_over(None)
+        itself = job.result()
+    assert handed.attrs["status"] == itself.attrs["status"] == "completed"
+    assert float(handed["friction_force"][0]) == own + 123.0
+    assert float(itself["friction_force"][0]) == pytest.approx(own, abs=1e-9)
+    # the motion from the handed state is the motion from the child's own: the same steps
+    np.testing.assert_allclose(handed["friction_force"][1:], itself["friction_force"][1:],
+                               rtol=0, atol=1e-9 * LOAD)

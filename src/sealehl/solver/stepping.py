@@ -346,10 +346,12 @@ def run_steps(
     landmarks: Iterable[float] = (),
     output_times: Iterable[float] = (),
     start: tuple[Any, StepperState] | None = None,
+    initial: Callable[[Any], Any] | None = None,
 ) -> Iterator[StepInfo]:
     """Advance ``model`` from t = 0 to ``t_end``, yielding every accepted step.
 
-    The initial state is yielded first (index 0, dt 0). ``landmarks`` (protocol kinks) and
+    The initial state is yielded first (index 0, dt 0): ``model.initial_state()``, or
+    ``initial(model)`` where given (e.g. a state another run computed). ``landmarks`` (protocol kinks) and
     ``output_times`` are hit exactly. On a failure at ``dt_min`` a :class:`SimulationError`
     is raised; the steps yielded before it remain valid.
 
@@ -362,7 +364,7 @@ def run_steps(
     outputs = {float(t) for t in output_times}
     stops = _merge_times(list(landmarks) + list(outputs), t_end)
     if start is None:
-        state = model.initial_state()
+        state = model.initial_state() if initial is None else initial(model)
         # (restart: the first step has no history of the motion to estimate its error from)
         at = StepperState(0.0, control.dt_initial, 0, 0, 0, restart=True)
         yield StepInfo(0, 0.0, 0.0, 0, state, 0.0 in outputs, at)
