@@ -103,8 +103,8 @@ VARIABLES: dict[str, OutputVariable] = {
     "stroke_friction_mean": OutputVariable(
         "N", "time mean of the friction force while the rod moves in the stroke (along +x)", _CYC),
     "stroke_friction_peak": OutputVariable(
-        "N", "friction force of the largest magnitude in the stroke and its dwell (breakaway "
-        "at the reversal)", _CYC),
+        "N", "friction force of the largest magnitude in the stroke and its dwell (e.g. the "
+        "breakaway at the reversal)", _CYC),
     "stroke_min_film_thickness": OutputVariable(
         "m", "smallest gap in the stroke and its dwell", _CYC),
 }

@@ -60,11 +60,12 @@ def test_two_cycles_from_the_cli(tmp_path, plane):
 def test_a_starved_air_side_brings_back_only_what_went_out():
     # film.outlet_supply = "rod", mounted dry (no meniscus of squeezed-out oil at t = 0): the
     # oil outside changes by exactly what crossed the air-side edge (to round-off: measured
-    # 8e-25 m^3 against 6e-10 m^3 carried), it never goes negative, and an instroke brings
-    # back at most the oil that was outside when it started. With the air side flooded the
-    # same case draws oil in from the air side even on the second outstroke (its carried-out
-    # volume -2.8e-10 m^3, against +6.3e-10 m^3 starved): a flooded edge feeds the cavitated
-    # trailing film.
+    # 4e-25 m^3 against 9e-10 m^3 carried), it never goes negative (the edge and the meniscus
+    # are one implicit balance; an explicit supply fraction made the dry edge fill and empty on
+    # alternate steps), and an instroke brings back at most the oil that was outside when it
+    # started. Measured: carried out 9.2e-10 / 3.9e-10, back 4.5e-10 / 3.5e-10 m^3. With the air
+    # side flooded the same case draws oil in at the air side even on the second outstroke
+    # (carried out -2.8e-10 m^3): a flooded edge feeds the cavitated trailing film.
     import sealehl
 
     ds = sealehl.simulate(None, overrides=[*CASE, 'film.outlet_supply="rod"',
@@ -83,3 +84,6 @@ def test_a_starved_air_side_brings_back_only_what_went_out():
             assert float(ds["volume_carried_back"][p.cycle]) <= before * (1 + 1e-9)
     assert float(ds["volume_carried_out"][1]) > 0.0
     assert float(ds["min_fluid_fraction"].min()) > -1e-12
+    # no step-to-step swing of the edge: the air-side flow stays at the flooded run's scale
+    # (measured max |q| 2.7e-8 m^3/s; the explicit supply swung by 3e-7 .. 4e-6)
+    assert float(np.max(np.abs(ds["flow_rate"]))) < 1e-7

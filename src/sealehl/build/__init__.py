@@ -58,6 +58,7 @@ def check_film_options(case: Case) -> None:
     need = {"geometry.kind": (case.geometry.kind != "slider", "a meshed seal, not 'slider'"),
             "film.cavitation": (case.film.cavitation == "mass-conserving", "'mass-conserving'"),
             "film.transient": (case.film.transient, "true"),
+            "film.enabled": (case.film.enabled, "true"),
             "output.compare_stationary": (not case.output.compare_stationary, "false")}
     for key, (ok, allowed) in need.items():
         if not ok:

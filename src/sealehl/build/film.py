@@ -33,6 +33,7 @@ def film_parameters(case: Case, p_ref: float) -> FilmParameters:
         transient=case.film.transient,
         couette_gap=case.film.couette_gap,
         conductance=case.film.conductance,
+        outlet_supply=case.film.outlet_supply,
         flow_factors=flow,
         roughness=roughness,
     )

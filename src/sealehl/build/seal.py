@@ -100,7 +100,6 @@ def build_seal(case: Case, mesh: Mesh, motion: MotionProtocol) -> SealModel:
         relative_velocity=case.film.relative_velocity,
         rho_inf=case.dynamics.rho_inf if case.dynamics.inertia else None,
         stage_film=stage_film, stage_relative_velocity=stage_velocity, film_gap=film_gap,
-        outlet_supply=case.film.outlet_supply,
     )
     ld = case.load
     return SealModel(

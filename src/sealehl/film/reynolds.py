@@ -96,6 +96,9 @@ class FilmParameters(NamedTuple):
     # flow), or "face-mean", the conductance of the face-mean gap (leaks past a sealed node
     # whose neighbour is open: docs/theory/film.md)
     conductance: str = "series"
+    # the oil at the x-max edge: "flooded" (theta = 1 there) or "rod" (the air side: the
+    # edge node's fluid fraction and the oil outside it in one balance, residual's last row)
+    outlet_supply: str = "flooded"
 
 
 class FilmKinematics(NamedTuple):
@@ -299,14 +302,14 @@ def effective_pressure(p, params: FilmParameters):
 
 
 def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, dt: float,
-             theta_outlet=1.0):
+             reservoir=0.0):
     """Film residual (2n,): mass balances then complementarity rows, interleaved per node.
 
     Row 2i is the mass balance of node i (scaled to [m/s]: divided by the control length),
     row 2i+1 its complementarity (mass-conserving) or θ_i - 1 = 0 (clamp). Edge nodes get
-    (p - p_edge)/p_ref and θ - θ_edge: θ_edge = 1 (flooded) at the x-min edge, ``theta_outlet``
-    at the x-max edge (1: flooded; less: the oil a starved air side supplies,
-    :mod:`sealehl.models.air_side`).
+    (p - p_edge)/p_ref and θ - 1 (flooded); with ``params.outlet_supply = "rod"`` the x-max
+    edge's θ row is the complementarity of its fill and the oil outside it
+    (:func:`outlet_meniscus`, ``reservoir`` the oil outside at the start of the step).
     """
     F, _, _ = face_fluxes(p, theta, kin, params)
     div = jnp.concatenate([F[:1], F[1:] - F[:-1], -F[-1:]])  # outflow - inflow per node
@@ -321,9 +324,37 @@ def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, d
                                   params.smoothing)
     else:
         comp = theta - 1.0
-    theta_edge = jnp.where(interior == 0, 1.0, theta_outlet)
-    comp_rows = jnp.where(is_edge, theta - theta_edge, comp)
+    comp_rows = jnp.where(is_edge, theta - 1.0, comp)
+    if params.outlet_supply == "rod":
+        menisc = outlet_meniscus(p, theta, theta_old, kin, params, dt, reservoir)
+        fill = kin.h[-1] * control_lengths(kin.x)[-1]
+        comp_rows = comp_rows.at[-1].set(
+            fischer_burmeister(1.0 - theta[-1], menisc / fill, params.smoothing))
     return jnp.stack([mass_rows, comp_rows], axis=1).reshape(-1)
+
+
+def outlet_drag(theta, kin: FilmKinematics):
+    """The oil the rod drags out of the x-max edge node onto itself [m²/s]: the edge's Couette
+    flux θ h c⁺ (c the Couette velocity relative to the node, its positive part)."""
+    c = 0.5 * (kin.u_rod + kin.u_seal[-1]) - kin.w[-1]
+    return theta[-1] * kin.h[-1] * jnp.maximum(c, 0.0)
+
+
+def outlet_meniscus(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters,
+                    dt: float, reservoir):
+    """The oil outside the x-max edge at the end of the step, off the rod (the meniscus) [m²]:
+
+    .. math:: M = R + (q_{out} - D)\\,\\Delta t,
+
+    R the oil outside at the start of the step that can reach the edge (the meniscus and the
+    layer the entering rod brings, :mod:`sealehl.models.air_side`), q_out the edge's outflow
+    (:func:`edge_flow_rates`) and D the part of it the rod drags away (:func:`outlet_drag`).
+    The edge node is full (θ = 1) while M > 0, and only partly filled (θ < 1) when the
+    meniscus is empty (M = 0): the complementarity 1 − θ ≥ 0, M ≥ 0, (1 − θ) M = 0, whose
+    Fischer–Burmeister row (M scaled by the edge volume h L) replaces θ − 1 at that edge. Fully
+    implicit: the film never takes more than is there."""
+    _, q_out = edge_flow_rates(p, theta, theta_old, kin, params, dt)
+    return reservoir + (q_out - outlet_drag(theta, kin)) * dt
 
 
 def storage_rate(theta, theta_old, kin: FilmKinematics, params: FilmParameters, dt: float):

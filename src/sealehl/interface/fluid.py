@@ -67,9 +67,9 @@ class InterfaceInputs(NamedTuple):
     # the film gap at the start of the step (n,), kept where it depends on more than the
     # node positions (a sliding-speed-dependent mean separation); None: from x_old
     h_old: jnp.ndarray | None = None
-    # the fluid fraction of the x-max edge node: 1 flooded, less where a starved air side
-    # supplies only the oil outside (sealehl.models.air_side)
-    theta_outlet: float = 1.0
+    # the oil outside the x-max edge that can reach it in the step, per unit width [m^2]
+    # (film.outlet_supply = "rod": sealehl.models.air_side; unused where the edge is flooded)
+    outlet_reservoir: float = 0.0
 
 
 def split(v: jnp.ndarray):
@@ -171,7 +171,7 @@ def local_residual(v: jnp.ndarray, inp: InterfaceInputs, c: InterfaceConstants,
     A = nodal_areas(xy, c.axisymmetric, c.width)
     if c.enabled:
         film = rey.residual(p, theta, inp.theta_old, kin, c.film, inp.dt,
-                            inp.theta_outlet).reshape(n, 2)
+                            inp.outlet_reservoir).reshape(n, 2)
         p_eff, tau = fluid_tractions(p, theta, kin, inp, c, open_fraction(xy, inp, c))
         force = jnp.stack([A * tau, A * p_eff], axis=1)
     else:
@@ -262,8 +262,8 @@ def unpack(v):
 def profiles(v, inp: InterfaceInputs, c: InterfaceConstants) -> dict[str, np.ndarray]:
     """Film quantities along the nodes for output (SI)."""
     xy, _p, theta, _ubar = unpack(v)
-    h, A, p_eff, tau, q_in, q_out = (np.asarray(a) for a in _profile_arrays(jnp.asarray(v),
-                                                                             inp, c))
+    h, A, p_eff, tau, q_in, q_out, drag = (np.asarray(a) for a in _profile_arrays(
+        jnp.asarray(v), inp, c))
     # volumes and flow rates on the rod's circumference (or the width): the film lives on the
     # rod, so the stored volume changes by exactly the edge flows (A = L 2 pi r is the seal's
     # surface, which the pressure loads)
@@ -271,19 +271,20 @@ def profiles(v, inp: InterfaceInputs, c: InterfaceConstants) -> dict[str, np.nda
     return {"x": xy[:, 0], "film_thickness": h, "fluid_pressure": p_eff,
             "fluid_shear": tau, "fluid_fraction": theta, "area": A,
             "flow_rate_inlet": float(q_in) * width, "flow_rate": float(q_out) * width,
+            "outlet_drag": float(drag) * width,  # (onto the rod, of the x-max edge's outflow)
             "stored_volume": float(np.sum(theta * h * rey.control_lengths(xy[:, 0]))) * width}
 
 
 @jax.jit(static_argnums=2)
 def _profile_arrays(v, inp: InterfaceInputs, c: InterfaceConstants):
-    """(h, A, p_eff, tau, q_in, q_out) per unit width of the local variables (compiled once per
-    model: evaluated op by op these took ~50 ms a step)."""
+    """(h, A, p_eff, tau, q_in, q_out, drag) per unit width of the local variables (compiled
+    once per model: evaluated op by op these took ~50 ms a step)."""
     xy, p, theta, ubar = split(v)
     kin = kinematics(xy, ubar, inp, c)
     A = nodal_areas(xy, c.axisymmetric, c.width)
     if not c.enabled:
         zero = jnp.zeros_like(p)
-        return kin.h, A, zero, zero, jnp.zeros(()), jnp.zeros(())
+        return kin.h, A, zero, zero, jnp.zeros(()), jnp.zeros(()), jnp.zeros(())
     p_eff, tau = fluid_tractions(p, theta, kin, inp, c, open_fraction(xy, inp, c))
     q_in, q_out = rey.edge_flow_rates(p, theta, inp.theta_old, kin, c.film, inp.dt)
-    return kin.h, A, p_eff, tau, q_in, q_out
+    return kin.h, A, p_eff, tau, q_in, q_out, rey.outlet_drag(theta, kin)

@@ -1,29 +1,22 @@
 """The oil outside the air-side (x-max) edge of the film: the layer the rod carries out and back,
 and the meniscus at the edge (``film.outlet_supply = "rod"``).
 
-Oil that leaves the film through the air-side edge while the rod moves out (toward +x) stays on
-the rod as a layer: the step's outflow (per unit width) is laid uniformly on the stretch of rod
-that passed the edge in the step, the rod material coordinates ξ = X_edge − s_rod(t) between
-the step's start and end (X_edge the edge node's reference position, s_rod the rod's
-displacement). Oil that leaves while the rod is at rest or moves in collects in a **meniscus**
-at the edge. When the rod moves in, the stretch of rod that enters brings its layer back to
-the edge; the film takes in what it can carry, and the seal's edge scrapes off the rest into
-the meniscus. The film's air-side edge node then has the fluid fraction
+The rod drags oil out of the edge node onto itself when it moves out (toward +x): the edge's
+Couette flux θ h c⁺ (:func:`sealehl.film.reynolds.outlet_drag`) is laid uniformly on the
+stretch of rod that passed the edge in the step, the rod material coordinates
+ξ = X_edge − s_rod(t) between the step's start and end (X_edge the edge node's reference
+position, s_rod the rod's displacement). The rest of the edge's outflow (squeezed out, pushed
+out by the pressure, or at rest) goes into a **meniscus** at the edge. When the rod moves in,
+the stretch that enters brings its layer to the edge, into the meniscus; the film draws on
+the meniscus as it needs, and what it does not take stays there (scraped off by the seal's
+edge).
 
-    θ_edge = min(1, 2 V / (h_edge |Δs|)),
-
-V the oil available in the step (meniscus + the entering stretch's layer, per unit width), h_edge
-the edge gap at the start of the step, Δs the rod's travel in the step: a layer of thickness t
-on a rod at speed u carries u t, a gap h filled to θ carries θ h u / 2 (the Couette flux of a
-seal at rest), so a layer fills the entering gap to 2 t / h. With Δs = 0 the meniscus is drawn
-on where there is one (θ_edge = 1) and the edge is dry where there is none (θ_edge = 0).
-
-The record is conservative: every step changes the oil outside by exactly the step's outflow
-(the film's edge flow rate times the step), so the oil outside minus the oil outside at t = 0
-equals the volume that crossed the edge. θ_edge is explicit (from the state at the start of
-the step), so the film may take in a little more than was there; that deficit is drawn from
-the meniscus, which may then go slightly negative (it is reported, never hidden: the
-``air_side_oil`` output).
+The edge node and the meniscus are one balance, solved with the film
+(:func:`sealehl.film.reynolds.outlet_meniscus`): the meniscus at the end of the step is
+M = R + (q_out − D) Δt ≥ 0, R the oil that can reach the edge in the step (the meniscus and the
+entering layer, :meth:`AirSideLayer.reservoir`), and the edge node is full while M > 0 and
+partly filled (θ < 1) when M = 0. The film thus never takes more than is there, and every step
+changes the oil outside by exactly its outflow q_out Δt.
 
 State: one array, ``[meniscus, layer per cell...]`` in m² (volume per unit width), on a fixed
 grid of rod material coordinates over the rod's whole travel in the motion.
@@ -64,29 +57,27 @@ class AirSideLayer:
         a, b = self.x_edge - s_old, self.x_edge - s_new
         return layer[1:] * self._overlap(a, b) / np.diff(self.edges)
 
-    def supply_fraction(self, layer: np.ndarray, s_old: float, s_new: float,
-                        h_edge: float) -> float:
-        """θ_edge of the step from s_old to s_new (module docstring)."""
-        available = layer[0] + float(np.sum(self._entering(layer, s_old, s_new)))
-        travel = abs(s_new - s_old)
-        if available <= 0.0:
-            return 0.0
-        if travel == 0.0:
-            return 1.0
-        return float(min(1.0, 2.0 * available / (h_edge * travel)))
+    def reservoir(self, layer: np.ndarray, s_old: float, s_new: float) -> float:
+        """The oil that can reach the edge in the step from s_old to s_new [m²]: the meniscus
+        and the layer on the stretch of rod that enters."""
+        return float(layer[0] + np.sum(self._entering(layer, s_old, s_new)))
 
-    def update(self, layer: np.ndarray, s_old: float, s_new: float, outflow: float) -> np.ndarray:
-        """The record after a step whose air-side outflow (per unit width, positive out) was
-        ``outflow`` [m²]: its change in total is exactly ``outflow``."""
+    def update(self, layer: np.ndarray, s_old: float, s_new: float, outflow: float,
+               drag: float) -> np.ndarray:
+        """The record after a step whose edge outflow was ``outflow`` and whose part dragged
+        onto the rod was ``drag`` (both per unit width over the step [m²]): the entering layer
+        into the meniscus, the drag onto the rod that left, the rest of the outflow into the
+        meniscus; the total changes by exactly ``outflow``."""
         new = layer.copy()
-        if s_new < s_old:  # the entering stretch's layer: into the film or scraped off
+        if s_new < s_old:  # the entering stretch's layer reaches the edge
             entering = self._entering(layer, s_old, s_new)
             new[1:] -= entering
             new[0] += float(np.sum(entering))
-        if outflow > 0.0 and s_new > s_old:  # laid on the rod that leaves
+        if drag != 0.0 and s_new > s_old:  # laid on the rod that leaves
             a, b = self.x_edge - s_new, self.x_edge - s_old
-            new[1:] += outflow * self._overlap(a, b) / (b - a)
-        else:  # into the meniscus, or taken in from it
+            new[1:] += drag * self._overlap(a, b) / (b - a)
+            new[0] += outflow - drag
+        else:
             new[0] += outflow
         return new
 

@@ -146,7 +146,7 @@ class SealModel:
         self.interface = FilmInterface(consts, solid_pressure, self.n)
         self.film_width = self.interface.film_width  # (the plane width or the rod circumference)
         self.air_side = (AirSideLayer(motion, X[self.film_nodes[-1], 0])
-                         if setup.outlet_supply == "rod" else None)
+                         if setup.film.outlet_supply == "rod" else None)
         self.mount_interface = FilmInterface(consts._replace(enabled=False), solid_pressure,
                                              self.n)
         self._mass = self.system.mass() if self.rho_inf is not None else None
@@ -230,7 +230,7 @@ class SealModel:
             h_old = jnp.asarray(old.profiles["film_thickness"])  # the gap at its own speeds
         inp = InterfaceInputs(x_old=jnp.asarray(old.x_film), theta_old=jnp.asarray(old.theta),
                               u_rod=float(u_rod), dt=float(dt), h_old=h_old,
-                              theta_outlet=self._outlet_supply(old, u_rod * dt))
+                              outlet_reservoir=self._outlet_reservoir(old, u_rod * dt))
         r_loc = interface.residual(v, inp)
         r = np.concatenate([r_s, np.zeros(2 * self.n + 1)])
         g = self._gidx
@@ -246,12 +246,10 @@ class SealModel:
 
         return r, jacobian, (aux, v, inp)
 
-    def _outlet_supply(self, old: SealState, travel: float) -> float:
-        """θ of the x-max edge node in a step of rod travel ``travel`` (1: flooded)."""
-        if self.air_side is None:
-            return 1.0
-        s, h = self.motion.displacement(old.time), old.profiles.get("film_thickness", [1.0])[-1]
-        return self.air_side.supply_fraction(old.air_side, s, s + travel, float(h))
+    def _outlet_reservoir(self, old: SealState, travel: float) -> float:
+        """The oil outside that can reach the x-max edge in a step of rod travel ``travel``."""
+        s = self.motion.displacement(old.time)  # (stages before the motion: time 0)
+        return 0.0 if self.air_side is None else self.air_side.reservoir(old.air_side, s, s + travel)
 
     def unknowns(self, state: SealState, z=None, ubar=None) -> np.ndarray:
         """The Newton unknowns Z of a state (optionally with other solid unknowns or ubar)."""
@@ -368,14 +366,15 @@ class SealModel:
         # (the material's new state: of the converged iterate only, the Newton loop skips it)
         material = self.solid.advance_state(solid_aux["u"], old.material, jnp.float64(dt))
         x_film = self._X_film + u[self.film_nodes]
-        outputs, profiles = seal_outputs.step_outputs(
-            self, interface.profiles(v_loc, inp), solid_aux, inp, fl, float(Z[-1]), t,
-            f_inertia_y, x_film, u)
+        film = interface.profiles(v_loc, inp)
+        outputs, profiles = seal_outputs.step_outputs(self, film, solid_aux, inp, fl,
+                                                      float(Z[-1]), t, f_inertia_y, x_film, u)
         layer = old.air_side
         if layer is not None:  # the step's outflow at the x-max edge onto the rod or meniscus
             s = self.motion.displacement(old.time)
-            layer = self.air_side.update(layer, s, s + inp.u_rod * dt,
-                                         outputs["flow_rate"] * dt / self.film_width)
+            w = dt / self.film_width
+            layer = self.air_side.update(layer, s, s + inp.u_rod * dt, outputs["flow_rate"] * w,
+                                         film["outlet_drag"] * w)
             outputs["air_side_oil"] = self.air_side.total(layer) * self.film_width
         rate = None
         if dt > 0 and "film_thickness" in old.profiles and "film_thickness" in profiles:

@@ -43,9 +43,6 @@ class SealSetup:
         where they differ from the motion's (None: ``film``, ``relative_velocity``): the
         paper's stationary comparison mounts and rests on the transient mass-conserving film
         of the main run and switches to its stationary film for the motion.
-    outlet_supply
-        The oil at the film's x-max edge: "flooded" (always there to be drawn in) or "rod"
-        (the air side: only the oil the rod carried out, :mod:`sealehl.models.air_side`).
     """
 
     solid_pressure: Callable
@@ -62,7 +59,6 @@ class SealSetup:
     stage_film: FilmParameters | None = None
     stage_relative_velocity: str | None = None
     film_gap: Callable | None = None
-    outlet_supply: str = "flooded"
 
 
 @dataclass(frozen=True)

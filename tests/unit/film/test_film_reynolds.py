@@ -156,3 +156,40 @@ def test_outflow_is_carried_by_the_node_it_leaves():
             th = theta.at[down].set(0.0)
             moved = np.asarray(rey.face_fluxes(p, th, kin, PARAMS)[part])[k]
             assert moved == pytest.approx(full[k], rel=1e-14, abs=1e-30), (part, k)
+
+
+@pytest.mark.parametrize("reservoir", [0.0, 2e-9])
+def test_starved_outlet_row_jacobian_and_balance(reservoir):
+    # film.outlet_supply = "rod": the x-max edge's theta row is the complementarity of its fill
+    # and the meniscus M = R + (q_out - D) dt (reynolds.outlet_meniscus). Its AD Jacobian in
+    # (p, theta) must equal central differences (the same FD tolerance as above), and where the
+    # edge is partly filled at a root of the row the meniscus is ~0 (1 - theta > 0, so M is
+    # eps^2/2 over it, scaled by the edge volume)
+    params = PARAMS._replace(outlet_supply="rod", smoothing=1e-3)
+    kin, p, theta, theta_old = _moving_state(seed=5)
+
+    def f(z):
+        zz = jnp.asarray(z).reshape(-1, 2)
+        return rey.residual(zz[:, 0], zz[:, 1], theta_old, kin, params, 1e-3, reservoir)
+
+    z = np.stack([np.asarray(p), np.asarray(theta)], 1).reshape(-1)
+    ad = np.asarray(jax.jacfwd(f)(jnp.asarray(z)))
+    eps = np.where(np.arange(len(z)) % 2 == 0, 1.0, 1e-7)
+    fd = _fd_jacobian(f, z, eps)
+    np.testing.assert_allclose(ad, fd, rtol=0, atol=1e-6 * np.abs(fd).max())
+    assert np.abs(ad[-1, -1]) > 0  # the edge's theta enters its own row
+    # solve the last row for theta_e alone (the rest held): the meniscus it leaves is >= 0
+    from scipy.optimize import brentq
+
+    def row(te):
+        zz = z.copy()
+        zz[-1] = te
+        return float(f(zz)[-1])
+
+    lo, hi = 1e-9, 1.0 - 1e-12
+    assert row(lo) * row(hi) < 0  # (a root in between: the row decides theta_e)
+    te = brentq(row, lo, hi, xtol=1e-14)
+    th = theta.at[-1].set(te)
+    m = float(rey.outlet_meniscus(p, th, theta_old, kin, params, 1e-3, reservoir))
+    fill = float(kin.h[-1] * rey.control_lengths(kin.x)[-1])
+    assert -1e-12 * fill <= m <= 1e-5 * fill / (1.0 - te)

@@ -18,11 +18,12 @@ def _layer():
     return AirSideLayer(MOTION, X_EDGE, cells=400)
 
 
-def test_outflow_on_the_way_out_lies_on_the_rod_that_left():
+def test_the_drag_on_the_way_out_lies_on_the_rod_that_left():
     air = _layer()
-    layer = air.update(air.initial(), 0.0, 0.5e-3, 4e-10)  # 0.5 mm of rod out, 4e-10 m^2
+    # 0.5 mm of rod out; 4e-10 m^2 left the edge, 3e-10 of it dragged onto the rod
+    layer = air.update(air.initial(), 0.0, 0.5e-3, 4e-10, 3e-10)
     assert air.total(layer) == pytest.approx(4e-10, rel=1e-12)
-    assert layer[0] == 0.0  # nothing in the meniscus
+    assert layer[0] == pytest.approx(1e-10, rel=1e-9)  # the rest in the meniscus
     centres = 0.5 * (air.edges[1:] + air.edges[:-1])
     on = layer[1:] > 0
     # on the rod material coordinates X - 0.5 mm .. X (the stretch that passed the edge)
@@ -30,38 +31,18 @@ def test_outflow_on_the_way_out_lies_on_the_rod_that_left():
     assert centres[on].max() <= X_EDGE + np.diff(air.edges)[0]
 
 
-def test_the_way_back_brings_the_layer_and_scrapes_the_rest():
+def test_the_way_back_brings_the_layer_to_the_meniscus():
     air = _layer()
-    out = air.update(air.initial(), 0.0, 1e-3, 1e-9)  # a layer of 1e-9 / 1e-3 = 1 um
-    # back in over half the stretch: the oil on it is 5e-10; the film takes 3e-10
-    back = air.update(out, 1e-3, 0.5e-3, -3e-10)
+    out = air.update(air.initial(), 0.0, 1e-3, 1e-9, 1e-9)  # a layer of 1e-9 / 1e-3 = 1 um
+    # back in over half the stretch: 5e-10 reaches the edge, so much can the film draw on
+    assert air.reservoir(out, 1e-3, 0.5e-3) == pytest.approx(5e-10, rel=1e-9)
+    back = air.update(out, 1e-3, 0.5e-3, -3e-10, 0.0)  # the film took 3e-10
     assert air.total(back) == pytest.approx(1e-9 - 3e-10, rel=1e-12)
-    assert back[0] == pytest.approx(2e-10, rel=1e-9)  # scraped off into the meniscus
+    assert back[0] == pytest.approx(2e-10, rel=1e-9)  # left at the edge
     assert np.sum(back[1:]) == pytest.approx(5e-10, rel=1e-9)  # still out on the rod
-
-
-def test_outflow_at_rest_or_on_the_way_in_fills_the_meniscus():
-    air = _layer()
-    layer = air.update(air.initial(), 0.0, 0.0, 2e-10)
-    assert layer[0] == 2e-10 and air.total(layer) == 2e-10
-
-
-@pytest.mark.parametrize("t_layer", [0.1e-6, 0.4e-6, 2e-6])
-def test_supply_fraction_fills_the_gap_to_twice_the_layer(t_layer):
-    # a layer t on a rod at speed u carries u t; a gap h filled to theta carries theta h u / 2
-    air = _layer()
-    out = air.update(air.initial(), 0.0, 1e-3, t_layer * 1e-3)
-    h = 1e-6
-    theta = air.supply_fraction(out, 1e-3, 0.8e-3, h)
-    assert theta == pytest.approx(min(1.0, 2.0 * t_layer / h), rel=1e-9)
-
-
-def test_a_dry_edge_supplies_nothing_and_a_meniscus_at_rest_everything():
-    air = _layer()
-    assert air.supply_fraction(air.initial(), 0.0, -0.1e-3, 1e-6) == 0.0
-    assert air.supply_fraction(air.initial(), 0.0, 0.0, 1e-6) == 0.0
-    wet = air.update(air.initial(), 0.0, 0.0, 1e-12)
-    assert air.supply_fraction(wet, 0.0, 0.0, 1e-6) == 1.0
+    # at rest or on the way out, only the meniscus can reach the edge
+    assert air.reservoir(back, 0.5e-3, 0.5e-3) == back[0]
+    assert air.reservoir(back, 0.5e-3, 0.7e-3) == back[0]
 
 
 def test_every_step_changes_the_oil_outside_by_its_outflow():
@@ -72,8 +53,9 @@ def test_every_step_changes_the_oil_outside_by_its_outflow():
     layer, s, total = air.initial(), 0.0, 0.0
     for _ in range(300):
         s_new = float(np.clip(s + rng.normal(0.0, 0.1e-3), 0.0, MOTION.stroke))
-        q = float(rng.normal(0.0, 1e-11)) if s_new < s else float(abs(rng.normal(0, 1e-11)))
-        layer = air.update(layer, s, s_new, q)
+        q = float(rng.normal(0.0, 1e-11))
+        drag = abs(float(rng.normal(0.0, 1e-11))) if s_new > s else 0.0
+        layer = air.update(layer, s, s_new, q, drag)
         s, total = s_new, total + q
         assert air.total(layer) == pytest.approx(total, abs=1e-22)
 
@@ -82,6 +64,7 @@ def test_every_step_changes_the_oil_outside_by_its_outflow():
     ('film.cavitation="clamp"', r"film\.cavitation = 'clamp'"),
     ("film.transient=false", r"film\.transient = false"),
     ("output.compare_stationary=true", r"output\.compare_stationary = true"),
+    ("film.enabled=false", r"film\.enabled = false"),
 ])
 def test_a_starved_air_side_refuses_what_cannot_starve_by_name(override, field):
     # the clamp and the stationary film have no fluid fraction to starve (theta = 1 rows)
