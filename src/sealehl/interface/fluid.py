@@ -27,6 +27,7 @@ import scipy.sparse as sp
 
 from .._jax import jax, jnp
 from ..film import reynolds as rey
+from ..film.shear import fluid_shear
 from ..solver.jacobians import banded_entries, color_seeds
 from .geometry import gap, nodal_areas
 
@@ -148,7 +149,7 @@ def fluid_tractions(p, theta, kin: rey.FilmKinematics, inp: InterfaceInputs,
     contact. The flow-factor models carry their own stress factors. ``f_open``: f at the nodes
     (:func:`open_fraction`)."""
     v_normal = (kin.h - kin.h_old) / inp.dt
-    tau = rey.fluid_shear(p, theta, kin, c.film, v_normal)
+    tau = fluid_shear(p, theta, kin, c.film, v_normal)
     if f_open is not None and c.film.flow_factors is None:
         f = f_open
         couette = theta * c.film.eta * (kin.u_rod - kin.u_seal) / kin.h

@@ -22,6 +22,7 @@ import scipy.sparse as sp
 from .._jax import jax, jnp
 from ..errors import ConvergenceError, SimulationError
 from ..film import reynolds as rey
+from ..film.shear import fluid_shear, nodal_areas
 from ..protocol import MotionProtocol
 from ..solver.jacobians import color_seeds, decompress_banded
 from ..solver.newton import LineSearch, ScaledIncrement, newton
@@ -315,7 +316,7 @@ class SliderFilm:
     def outputs(self, state: SliderState, t: float) -> dict[str, float]:
         """Scalar results at time t (DESIGN.md §7 names)."""
         prof = self.profiles(state, t)
-        areas = np.asarray(rey.nodal_areas(jnp.asarray(self.x), self.width))
+        areas = np.asarray(nodal_areas(jnp.asarray(self.x), self.width))
         u = self.motion.velocity(t)
         friction = float(np.sum(areas * prof["fluid_shear"]))
         normal = float(np.sum(areas * prof["fluid_pressure"]))
@@ -345,6 +346,6 @@ class SliderFilm:
             "x": self.x,
             "film_thickness": h,
             "fluid_pressure": np.asarray(rey.effective_pressure(p, self.params)),
-            "fluid_shear": np.asarray(rey.fluid_shear(p, theta, kin, self.params, jnp.asarray(v_n))),
+            "fluid_shear": np.asarray(fluid_shear(p, theta, kin, self.params, jnp.asarray(v_n))),
             "fluid_fraction": np.asarray(theta),
         }

@@ -5,6 +5,7 @@ import pytest
 
 from sealehl._jax import jax, jnp
 from sealehl.film import reynolds as rey
+from sealehl.film.shear import fluid_shear
 from sealehl.solver.jacobians import banded_jacobian
 
 PARAMS = rey.FilmParameters(eta=0.1, p_inlet=2e5, p_outlet=0.0, p_cav=0.0, p_ref=1e6)
@@ -119,7 +120,7 @@ def test_fluid_shear_couette_and_poiseuille():
     h = jnp.full(n, 4e-6)
     kin = rey.FilmKinematics(x, h, x, h, 0.02, jnp.zeros(n), jnp.zeros(n))
     p = 1e6 * (1 - x / 1e-3)
-    tau = np.asarray(rey.fluid_shear(p, jnp.ones(n), kin, PARAMS))
+    tau = np.asarray(fluid_shear(p, jnp.ones(n), kin, PARAMS))
     expected = 0.1 * 0.02 / 4e-6 - 0.5 * 4e-6 * (-1e9)
     np.testing.assert_allclose(tau, expected, rtol=1e-12)
 

@@ -15,6 +15,7 @@ from sealehl.film import patir_cheng as pc
 from sealehl.film import patir_cheng_tables as tables
 from sealehl.film import reynolds as rey
 from sealehl.film.flow_factors import FlowFactorInputs, build_flow_factors
+from sealehl.film.shear import fluid_shear
 
 GAMMAS = (1 / 9, 1 / 6, 1 / 3, 1.0, 3.0, 6.0, 9.0)
 
@@ -111,9 +112,9 @@ def test_patir_cheng_shear_stress_enters_fluid_shear():
     params = rey.FilmParameters(eta=eta, p_inlet=1e5, p_outlet=0, p_cav=0, p_ref=1e6)
     p = jnp.linspace(1e5, 0, n) ** 1.0 * (1 + 0.2 * jnp.sin(jnp.arange(n)))
     theta = jnp.full(n, 0.9)
-    smooth = _np(rey.fluid_shear(p, theta, kin, params))
+    smooth = _np(fluid_shear(p, theta, kin, params))
     model = pc.patir_cheng_model(1.0)
-    rough = _np(rey.fluid_shear(p, theta, kin, params._replace(flow_factors=model,
+    rough = _np(fluid_shear(p, theta, kin, params._replace(flow_factors=model,
                                                                roughness=sigma)))
     c, fp = (_np(v) for v in pc.stress_factors(h / sigma, 1.0))
     couette = _np(theta * eta * U / h)
