@@ -299,14 +299,15 @@ def effective_pressure(p, params: FilmParameters):
 
 
 def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, dt: float,
-             theta_outlet=1.0):
+             theta_outlet=1.0, p_inlet=None):
     """Film residual (2n,): mass balances then complementarity rows, interleaved per node.
 
     Row 2i is the mass balance of node i (scaled to [m/s]: divided by the control length),
     row 2i+1 its complementarity (mass-conserving) or θ_i - 1 = 0 (clamp). Edge nodes get
     (p - p_edge)/p_ref and θ - θ_edge: θ_edge = 1 (flooded) at the x-min edge, ``theta_outlet``
     at the x-max edge (1: flooded; less: the oil a starved air side supplies,
-    :mod:`sealehl.models.air_side`).
+    :mod:`sealehl.models.air_side`). ``p_inlet``: the x-min edge pressure where it differs from
+    ``params.p_inlet`` (a sealed pressure being ramped).
     """
     F, _, _ = face_fluxes(p, theta, kin, params)
     div = jnp.concatenate([F[:1], F[1:] - F[:-1], -F[-1:]])  # outflow - inflow per node
@@ -314,7 +315,8 @@ def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, d
     n = p.shape[0]
     interior = jnp.arange(n)
     is_edge = (interior == 0) | (interior == n - 1)
-    p_edge = jnp.where(interior == 0, params.p_inlet, params.p_outlet)
+    p_edge = jnp.where(interior == 0, params.p_inlet if p_inlet is None else p_inlet,
+                       params.p_outlet)
     mass_rows = jnp.where(is_edge, (p - p_edge) / params.p_ref * _velocity_scale(kin), mass)
     if params.mass_conserving:
         comp = fischer_burmeister((p - params.p_cav) / params.p_ref, 1.0 - theta,

@@ -70,6 +70,9 @@ class InterfaceInputs(NamedTuple):
     # the fluid fraction of the x-max edge node: 1 flooded, less where a starved air side
     # supplies only the oil outside (sealehl.models.air_side)
     theta_outlet: float = 1.0
+    # the fraction of the film's x-min edge pressure FilmParameters.p_inlet applied (a sealed
+    # pressure ramped in a gland's pressure stage; 1: all of it)
+    inlet_level: float = 1.0
 
 
 def split(v: jnp.ndarray):
@@ -171,11 +174,11 @@ def local_residual(v: jnp.ndarray, inp: InterfaceInputs, c: InterfaceConstants,
     A = nodal_areas(xy, c.axisymmetric, c.width)
     if c.enabled:
         film = rey.residual(p, theta, inp.theta_old, kin, c.film, inp.dt,
-                            inp.theta_outlet).reshape(n, 2)
+                            inp.theta_outlet, inp.inlet_level * c.film.p_inlet).reshape(n, 2)
         p_eff, tau = fluid_tractions(p, theta, kin, inp, c, open_fraction(xy, inp, c))
         force = jnp.stack([A * tau, A * p_eff], axis=1)
     else:
-        edge = jnp.where(jnp.arange(n) == 0, c.film.p_inlet, c.film.p_outlet)
+        edge = jnp.where(jnp.arange(n) == 0, inp.inlet_level * c.film.p_inlet, c.film.p_outlet)
         interior = (jnp.arange(n) > 0) & (jnp.arange(n) < n - 1)
         film = jnp.stack([(p - jnp.where(interior, 0.0, edge)) / c.film.p_ref, theta - 1.0], 1)
         p_eff = jnp.zeros_like(p)
