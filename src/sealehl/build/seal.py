@@ -54,8 +54,28 @@ def _film_gap(kind, law):
 
 def build_seal(case: Case, mesh: Mesh, motion: MotionProtocol) -> SealModel:
     """The coupled seal model of a meshed case (``mesh`` from its ``[geometry]``)."""
-    g = case.geometry
     material = material_for_case(case.material)
+    E = small_strain_moduli(material)[2]
+    g = case.geometry
+    film_x = mesh.nodes[mesh.node_sets["film"], 0]
+    extent = (film_x.max() - film_x.min()) * (2 * np.pi * g.y_offset
+                                              if g.plane == "axisymmetric" else g.width)
+    if case.load.normal_force is not None:
+        p_ref = case.load.normal_force / extent  # the mean contact pressure over the film zone
+    else:
+        p_ref = E * case.load.squeeze / float(np.ptp(mesh.nodes[:, 1]))
+    ld = case.load
+    return SealModel(mesh, material, seal_setup(case, mesh, material, motion, p_ref),
+                     Load(normal_force=ld.normal_force, squeeze=ld.squeeze), motion,
+                     **seal_stages(case))
+
+
+def seal_setup(case: Case, mesh: Mesh, material, motion: MotionProtocol,
+               p_ref: float) -> SealSetup:
+    """The seal's physics of a case (:class:`~sealehl.models.setup.SealSetup`): the rod's
+    contact law and friction, the film (``p_ref`` the scale of its pressures [Pa]), the time
+    integration."""
+    g = case.geometry
     E = small_strain_moduli(material)[2]
     l_c = g.contact_element_size
     sliding = case.contact is not None and case.contact.modulus_source == "sliding"
@@ -77,13 +97,7 @@ def build_seal(case: Case, mesh: Mesh, motion: MotionProtocol) -> SealModel:
         solid_pressure, area_ratio = law.pressure_at, law.area_at
         film_gap = _film_gap(MeanSeparation, law)
     friction = friction_law(case, area_ratio, l_c)
-    film_x = mesh.nodes[mesh.node_sets["film"], 0]
     axisym = g.plane == "axisymmetric"
-    extent = (film_x.max() - film_x.min()) * (2 * np.pi * g.y_offset if axisym else g.width)
-    if case.load.normal_force is not None:
-        p_ref = case.load.normal_force / extent  # the mean contact pressure over the film zone
-    else:
-        p_ref = E * case.load.squeeze / float(np.ptp(mesh.nodes[:, 1]))
     # a smoother complementarity (ab = 5e-7) keeps the coupled Newton quadratic where the film
     # ruptures at the contact edges (docs/theory/coupled.md)
     film = film_parameters(case, p_ref)._replace(smoothing=1e-3)
@@ -93,7 +107,7 @@ def build_seal(case: Case, mesh: Mesh, motion: MotionProtocol) -> SealModel:
         # velocity (a fixed grid cannot follow the nodes as the seal is pressed on)
         stage_film = film._replace(transient=True, mass_conserving=True)
         stage_velocity = "contact-mean"
-    setup = SealSetup(
+    return SealSetup(
         plane=g.plane, width=None if axisym else g.width, density=case.material.density,
         solid_pressure=solid_pressure, area_ratio=area_ratio, friction=friction,
         film=film, film_enabled=case.film.enabled,
@@ -102,18 +116,22 @@ def build_seal(case: Case, mesh: Mesh, motion: MotionProtocol) -> SealModel:
         stage_film=stage_film, stage_relative_velocity=stage_velocity, film_gap=film_gap,
         outlet_supply=case.film.outlet_supply,
     )
+
+
+def seal_stages(case: Case) -> dict:
+    """The ``mount``, ``rest`` and ``numerics`` arguments of the seal model of a case."""
     ld = case.load
-    return SealModel(
-        mesh, material, setup, Load(normal_force=ld.normal_force, squeeze=ld.squeeze), motion,
+    stage_transient = case.load.stage_film_for(case.film.transient) == "transient"
+    return {
         # a film without storage term at rest is singular with mass-conserving cavitation
         # (p = p_cav everywhere and the fluid fraction undetermined): mount it dry then
-        mount=Mount(steps=ld.mount_steps, time=ld.mount_time,
+        "mount": Mount(steps=ld.mount_steps, time=ld.mount_time,
                     film=(ld.mount_film and case.film.enabled
-                          and (stage_film is not None or case.film.transient
+                          and (stage_transient or case.film.transient
                                or case.film.cavitation == "clamp"))),
-        rest=Rest(duration=ld.rest_time),
-        numerics=Numerics(tolerance=case.solver.tolerance,
+        "rest": Rest(duration=ld.rest_time),
+        "numerics": Numerics(tolerance=case.solver.tolerance,
                           max_iterations=case.solver.max_iterations,
                           linear_solver=case.solver.linear_solver,
                           reuse_factorization=case.solver.reuse_factorization),
-    )
+    }

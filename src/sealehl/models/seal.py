@@ -9,20 +9,15 @@ Residual rows:
 - solid:  M a_{n+1-alpha_m} + f_int(u) - f_contact(u) - f_fluid(u, p, theta, ubar) + N e_holder
   (WBZ-alpha time integration, :mod:`sealehl.solver.integrators`: inertia at n+1-alpha_m,
   every force at n+1; quasi-static: M = 0);
-- film:   the mass balance and complementarity rows of :mod:`sealehl.film.reynolds` on the
-  moving film nodes (backward Euler);
+- film:   the mass balance and complementarity rows of :mod:`sealehl.film.reynolds` (moving nodes);
 - ubar:   the mean seal velocity of paper Eq. 15 (:mod:`sealehl.interface`).
 
-The solid blocks (elements, contact with Coulomb stick/slip) come from
-:class:`sealehl.solid.system.SolidSystem`; the film and fluid-force blocks from
-:class:`sealehl.interface.FilmInterface`; all derivatives are exact (AD). Newton:
-:func:`sealehl.solver.newton.newton` with the scaled-increment test and the linear solver of
-:class:`~sealehl.models.setup.Numerics` (SuperLU, or pardiso). Derivation in
-``docs/theory/coupled.md``.
-
-A run has stages (:mod:`sealehl.models.stages`): :meth:`SealModel.initial_state` mounts the seal
-and rests it; :meth:`SealModel.step` then advances the motion protocol. Outputs, profiles and
-VTU fields: :mod:`sealehl.models.seal_outputs`.
+Solid blocks (elements, contact with Coulomb stick/slip): :class:`sealehl.solid.system.SolidSystem`;
+film and fluid-force blocks: :class:`sealehl.interface.FilmInterface`; all exact (AD). Newton:
+:func:`sealehl.solver.newton.newton` (scaled-increment test, the linear solver of
+:class:`~sealehl.models.setup.Numerics`). Derivation in ``docs/theory/coupled.md``. Stages
+(:mod:`sealehl.models.stages`): :meth:`SealModel.initial_state` mounts the seal and rests it;
+:meth:`SealModel.step` advances the motion. Outputs: :mod:`sealehl.models.seal_outputs`.
 """
 
 from __future__ import annotations
@@ -132,9 +127,7 @@ class SealModel:
         self.contact = RigidContact(self.film_nodes, RigidRod(y0=self.y_rod), solid_pressure,
                                     friction=setup.friction, area_law=setup.area_ratio,
                                     axisymmetric=axisym, width=1.0 if width is None else width)
-        mode = "force" if self.squeeze is None else "displacement"
-        self.dofmap = DofMap(mesh.n_nodes, holder=Holder(mesh.node_sets["held"], mode=mode))
-        self.system = SolidSystem(self.solid, self.dofmap, contact=self.contact)
+        self.dofmap, self.system = self._solid_system()
         self.n_eq = self.dofmap.n_eq
         self.n_total = self.n_eq + 2 * self.n + 1
         film = setup.film
@@ -185,6 +178,13 @@ class SealModel:
         self._force_scale = max(self._force_scale, 1e-6)
 
     # ------------------------------------------------------------------ assembly
+    def _solid_system(self) -> tuple[DofMap, SolidSystem]:
+        """The supports and the solid system: the holder on the "held" nodes, the rod contact
+        (a gland's model, :mod:`sealehl.models.gland_run`, has its walls instead)."""
+        mode = "force" if self.squeeze is None else "displacement"
+        dofmap = DofMap(self.mesh.n_nodes, holder=Holder(self.mesh.node_sets["held"], mode=mode))
+        return dofmap, SolidSystem(self.solid, dofmap, contact=self.contact)
+
     def _loads(self, level: float, s_rod: float) -> dict:
         """Loads at a fraction ``level`` of the mounting load, rod displaced by ``s_rod``."""
         if self.squeeze is None:

@@ -42,8 +42,9 @@ def step_outputs(model, prof: dict, solid_aux: dict, inp, fl: np.ndarray, ubar: 
         "stored_volume": prof["stored_volume"],
         "min_fluid_fraction": float(np.min(fl[:, 1])),
         "max_fluid_fraction": float(np.max(fl[:, 1])),
-        "holder_displacement": float(u[model.dofmap.holder.nodes[0], 1]),
     }
+    if model.dofmap.holder is not None:  # (a seal in a gland has none)
+        outputs["holder_displacement"] = float(u[model.dofmap.holder.nodes[0], 1])
     h = prof["film_thickness"]
     profiles = {
         "x": prof["x"],
