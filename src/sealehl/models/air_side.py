@@ -83,8 +83,9 @@ class AirSideLayer:
             entering = self._entering(layer, s_old, s_new)
             new[1:] -= entering
             new[0] += float(np.sum(entering))
-        if outflow > 0.0 and s_new > s_old:  # laid on the rod that leaves
-            a, b = self.x_edge - s_new, self.x_edge - s_old
+        a, b = self.x_edge - s_new, self.x_edge - s_old
+        # laid on the rod that leaves (a travel lost to round-off in x_edge - s: the meniscus)
+        if outflow > 0.0 and b > a:
             new[1:] += outflow * self._overlap(a, b) / (b - a)
         else:  # into the meniscus, or taken in from it
             new[0] += outflow
