@@ -63,8 +63,3 @@ def test_impossible_gland_exits_2_naming_the_field(tmp_path, example):
     assert proc.returncode == 2
     assert "gland.width = 3 mm: the seal is larger than the groove" in proc.stderr
 
-
-def test_run_in_a_gland_is_refused_until_it_is_built(tmp_path, example):
-    proc = _run("run", example, "-o", str(tmp_path / "out"), "--no-progress")
-    assert proc.returncode == 2
-    assert "sealehl mount" in proc.stderr

@@ -25,13 +25,14 @@ __all__ = ["build_model", "check_inputs", "mesh_for_case", "step_control"]
 
 
 def check_gland_run(case: Case) -> None:
-    """A seal in a ``[gland]`` is mounted statically (``sealehl mount``,
-    :func:`sealehl.build.gland.mount_case`); the coupled run in a gland is not built yet."""
-    if case.gland is not None:
-        raise CaseError("gland: the coupled run of a seal in a gland (film, sealed pressure, "
-                        "strokes) is not built yet; mount it statically with `sealehl mount "
-                        "CASE` (Python: sealehl.build.gland.mount_case(case)), or remove "
-                        "[gland] to run the seal on a holder")
+    """A seal in a ``[gland]`` runs coupled (:func:`sealehl.build.gland.build_gland_seal`)
+    with a sealed pressure; without one it is mounted statically only (``sealehl mount``)."""
+    if case.gland is not None and not case.gland.pressure > 0:
+        raise CaseError("gland.pressure = 0 Pa: the coupled run of a seal in a gland needs a "
+                        "sealed pressure (it holds the seal on the outlet flank of the "
+                        "frictionless groove), e.g. gland.pressure = \"1 MPa\"; mount it "
+                        "statically with `sealehl mount CASE` (Python: "
+                        "sealehl.mount_case(case))")
 
 
 def check_solver_options(case: Case) -> None:
@@ -115,11 +116,24 @@ def build_model(case: Case):
         return build_slider(case, motion)
     require_sections(case, "run")
     check_linear_solver(case)
-    from .seal import build_seal  # (JAX: lazy)
-
     mesh = mesh_for_case(case)
     check_mesh(mesh, case)
+    if case.gland is not None:
+        from .gland_seal import build_gland_seal  # (JAX: lazy)
+
+        return build_gland_seal(_with_load(case), mesh, motion)
+    from .seal import build_seal  # (JAX: lazy)
+
     return build_seal(case, mesh, motion)
+
+
+def _with_load(case: Case) -> Case:
+    """A gland case with its ``[load]`` (optional there: only the mount's steps and time)."""
+    if case.load is not None:
+        return case
+    from ..case.run import Load
+
+    return case.model_copy(update={"load": Load()})
 
 
 def check_linear_solver(case: Case) -> None:

@@ -4,28 +4,20 @@
 the :class:`~sealehl.models.gland_mount.GlandMount` of the case's seal mesh and rubber (the
 mesh placed in the groove; an impossible gland is a CaseError naming the field);
 :func:`mount_case` solves it and ramps the sealed pressure
-(:class:`~sealehl.models.gland_pressure.GlandPressure`).
+(:class:`~sealehl.models.gland_pressure.GlandPressure`); :func:`build_gland_seal` the coupled
+run in the gland (:class:`~sealehl.models.gland_run.GlandSealModel`: mount, sealed pressure,
+the motion with the film).
 """
 
 from __future__ import annotations
 
 from ..case import Case
 from ..errors import CaseError
-from ..models.gland import Gland
 from ..models.gland_mount import GlandMount, MountedSeal
 from ..models.gland_pressure import GlandPressure, PressurisedSeal
 from .budget import check_mesh
+from .gland_seal import build_gland_seal, gland_for_case
 from .material import material_for_case
-
-
-def gland_for_case(case: Case) -> Gland:
-    """The groove and rod of ``case`` (CaseError when it has no ``[gland]``)."""
-    if case.gland is None:
-        raise CaseError("gland: the case has no [gland] section (depth, width, position) to "
-                        "mount the seal in, e.g. [gland] depth = \"4.25 mm\", width = \"7 mm\"")
-    g = case.gland
-    return Gland(rod_radius=case.geometry.rod_radius, depth=g.depth, width=g.width,
-                 position=g.position)
 
 
 def gland_mount_for_case(case: Case) -> GlandMount:
@@ -55,4 +47,4 @@ def mount_case(case: Case) -> tuple[MountedSeal, PressurisedSeal | None]:
     return mounted, sealed
 
 
-__all__ = ["gland_for_case", "gland_mount_for_case", "mount_case"]
+__all__ = ["build_gland_seal", "gland_for_case", "gland_mount_for_case", "mount_case"]

@@ -61,7 +61,8 @@ def require_sections(case: Case, needs: str = "run") -> None:
     meshed seal's :data:`SEAL_SECTIONS` (other commands, e.g. ``sealehl contact``, use meshed
     cases without a load)."""
     if needs == "run" and case.geometry.kind != "slider":
-        missing = [k for k in SEAL_SECTIONS if getattr(case, k) is None]
+        missing = [k for k in SEAL_SECTIONS if getattr(case, k) is None
+                   and not (k == "load" and case.gland is not None)]  # (a gland: optional)
         if missing:
             raise CaseError(
                 f"geometry.kind = {case.geometry.kind!r} (a meshed seal) needs the "
