@@ -108,9 +108,10 @@ def test_coupled_jacobian_with_walls_pressure_and_anchor_against_finite_differen
 def test_a_stroke_cycle_in_the_gland_from_the_cli(tmp_path, example):
     """One cycle out and in at 0.1 m/s, the air side starved (film.outlet_supply = "rod"):
     the per-cycle balance volume_from_pressure_side - leakage - stored_volume_change = 0 to
-    the Newton tolerance (measured 4e-21 m^3 against 1e-9 m^3 carried: 1e-6 of it here, as
-    for the rig), the air side's oil changes by exactly the air-side outflow (1e-12), friction
-    follows the rod in each stroke, and the film profiles at the snapshots are written."""
+    the Newton tolerance (measured 1e-21 m^3 against 4e-9 m^3 carried: 1e-6 of it here, as
+    for the rig), the air side's oil changes by exactly the air-side outflow (measured 2e-24
+    m^3; 1e-12 of the carried volume), the ring rolls with the rod, and the film profiles at
+    the snapshots are written."""
     out = tmp_path / "out"
     args = [*SEALEHL, "run", example, "-o", str(out), "--no-progress"]
     for s in [*COARSE[:-2], 'output.snapshots=["6 ms", "19 ms"]', COARSE[-1],
@@ -127,8 +128,15 @@ def test_a_stroke_cycle_in_the_gland_from_the_cli(tmp_path, example):
     outside = ds["air_side_oil"].values
     np.testing.assert_allclose(outside - outside[0], ds["leaked_volume"].values, rtol=0,
                                atol=1e-12 * carried)
-    assert np.all(ds["stroke_friction_mean"].sel(stroke="out") > 0)
-    assert np.all(ds["stroke_friction_mean"].sel(stroke="in") < 0)
+    # the O-ring rolls with the rod in its frictionless groove (docs/gland.md): the contact
+    # sticks, its mean velocity the rod's at full speed (measured 0.997 out, 0.998 in; 2 %),
+    # and the friction is what holds the ring against the sealed pressure's torque, +x in both
+    # strokes (measured 6.3 N out, 6.0 N in), not a sliding friction opposing the rod
+    v, u = ds["rod_velocity"].values, ds["seal_velocity"].values
+    for direction in (1.0, -1.0):
+        full = np.isclose(v, 0.1 * direction)
+        assert np.mean(u[full] / v[full]) == pytest.approx(1.0, abs=0.02)
+    assert np.all(ds["stroke_friction_mean"] > 0)
     assert ds.sizes["snapshot"] == 2
     for name in ("cycles.png", "profiles.png", "timeseries.csv"):
         assert (out / name).is_file()
