@@ -26,8 +26,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .output_variables import VARIABLES
 from .protocol.motion import Stroke
+from .results import with_units
 
 STROKES = ("out", "in")
 
@@ -48,7 +48,7 @@ def stroke_cycles(ds: xr.Dataset, motion: Stroke, film_width: float | None = Non
     n_cycles = sum(1 for k in range(int(motion.cycles))
                    if max(p.end for p in phases if p.cycle == k) <= t[-1] + tol)
     if n_cycles == 0:
-        return _with_units(out)
+        return with_units(out)
 
     def at(time: float) -> int:  # the step that ends on a phase boundary (the stepper lands
         return int(np.argmin(np.abs(t - time)))  # on the motion's kinks: nearest = equal)
@@ -91,12 +91,4 @@ def stroke_cycles(ds: xr.Dataset, motion: Stroke, film_width: float | None = Non
     out["cycle"].attrs.update(units="1", long_name="stroke cycle (1 = the first)")
     out["stroke"].attrs.update(long_name="out: the rod moves toward +x (the air side); "
                                "in: toward -x")
-    return _with_units(out)
-
-
-def _with_units(ds: xr.Dataset) -> xr.Dataset:
-    for name in ds.data_vars:
-        if name in VARIABLES and "units" not in ds[name].attrs:
-            var = VARIABLES[name]
-            ds[name].attrs.update(units=var.units, long_name=var.long_name)
-    return ds
+    return with_units(out)

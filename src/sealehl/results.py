@@ -55,6 +55,16 @@ def _hits(t: float, times) -> bool:
     return any(abs(t - o) <= 1e-12 * max(1.0, abs(o)) for o in times)
 
 
+def with_units(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with the ``units`` and ``long_name`` of each of its variables that
+    :data:`~sealehl.output_variables.VARIABLES` lists (in place; returned for chaining)."""
+    for name in ds.variables:
+        if name in VARIABLES:
+            var = VARIABLES[name]
+            ds[name].attrs["units"], ds[name].attrs["long_name"] = var.units, var.long_name
+    return ds
+
+
 class Recorder:
     """Collects the model's outputs over the run.
 
@@ -146,11 +156,7 @@ class Recorder:
                     arr[i, : len(prof[name])] = prof[name]
                 data_vars[prefix + name] = ((dim, "node"), arr)
             data_vars[f"{dim}_time"] = (dim, np.asarray([s[0] for s in records]))
-        ds = xr.Dataset(data_vars, coords=coords)
-        for name in ds.variables:
-            if name in VARIABLES:
-                var = VARIABLES[name]
-                ds[name].attrs["units"], ds[name].attrs["long_name"] = var.units, var.long_name
+        ds = with_units(xr.Dataset(data_vars, coords=coords))
         ds["time"].attrs.update(units="s", long_name="simulated time")
         ds.attrs.update(
             {"title": "sealehl results", "sealehl_version": __version__,

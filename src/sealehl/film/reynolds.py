@@ -315,7 +315,8 @@ def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, d
     """
     F, _, _ = face_fluxes(p, theta, kin, params)
     div = jnp.concatenate([F[:1], F[1:] - F[:-1], -F[-1:]])  # outflow - inflow per node
-    mass = (div + storage_rate(theta, theta_old, kin, params, dt)) / control_lengths(kin.x)
+    rate = storage_rate(theta, theta_old, kin, params, dt)
+    mass = (div + rate) / control_lengths(kin.x)
     n = p.shape[0]
     interior = jnp.arange(n)
     is_edge = (interior == 0) | (interior == n - 1)
@@ -329,7 +330,7 @@ def residual(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters, d
         comp = theta - 1.0
     comp_rows = jnp.where(is_edge, theta - 1.0, comp)
     if params.outlet_supply == "rod":
-        menisc = outlet_meniscus(p, theta, theta_old, kin, params, dt, reservoir)
+        menisc = outlet_meniscus(F[-1] - rate[-1], theta, kin, dt, reservoir)  # (q_out)
         fill = kin.h[-1] * control_lengths(kin.x)[-1]
         comp_rows = comp_rows.at[-1].set(
             fischer_burmeister(1.0 - theta[-1], menisc / fill, params.smoothing))
@@ -343,8 +344,7 @@ def outlet_drag(theta, kin: FilmKinematics):
     return theta[-1] * kin.h[-1] * jnp.maximum(c, 0.0)
 
 
-def outlet_meniscus(p, theta, theta_old, kin: FilmKinematics, params: FilmParameters,
-                    dt: float, reservoir):
+def outlet_meniscus(q_out, theta, kin: FilmKinematics, dt: float, reservoir):
     """The oil outside the x-max edge at the end of the step, off the rod (the meniscus) [m²]:
 
     .. math:: M = R + (q_{out} - D)\\,\\Delta t,
@@ -356,7 +356,6 @@ def outlet_meniscus(p, theta, theta_old, kin: FilmKinematics, params: FilmParame
     meniscus is empty (M = 0): the complementarity 1 − θ ≥ 0, M ≥ 0, (1 − θ) M = 0, whose
     Fischer–Burmeister row (M scaled by the edge volume h L) replaces θ − 1 at that edge. Fully
     implicit: the film never takes more than is there."""
-    _, q_out = edge_flow_rates(p, theta, theta_old, kin, params, dt)
     return reservoir + (q_out - outlet_drag(theta, kin)) * dt
 
 

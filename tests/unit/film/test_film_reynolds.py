@@ -191,6 +191,7 @@ def test_starved_outlet_row_jacobian_and_balance(reservoir):
     assert row(lo) * row(hi) < 0  # (a root in between: the row decides theta_e)
     te = brentq(row, lo, hi, xtol=1e-14)
     th = theta.at[-1].set(te)
-    m = float(rey.outlet_meniscus(p, th, theta_old, kin, params, 1e-3, reservoir))
+    _, q_out = rey.edge_flow_rates(p, th, theta_old, kin, params, 1e-3)
+    m = float(rey.outlet_meniscus(q_out, th, kin, 1e-3, reservoir))
     fill = float(kin.h[-1] * rey.control_lengths(kin.x)[-1])
     assert -1e-12 * fill <= m <= 1e-5 * fill / (1.0 - te)
